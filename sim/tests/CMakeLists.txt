@@ -1,0 +1,6 @@
+file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(test_sim ${_tests})
+target_link_libraries(test_sim PRIVATE rover_sim GTest::gtest_main)
+set_target_properties(test_sim PROPERTIES CXX_STANDARD 17)
+megarover_strict_warnings(test_sim)
+add_test(NAME sim COMMAND test_sim)

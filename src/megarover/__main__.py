@@ -1,0 +1,5 @@
+import sys
+
+from megarover.cli import main
+
+sys.exit(main())
