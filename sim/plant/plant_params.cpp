@@ -41,17 +41,19 @@ std::string describe_range(const PlantParamInfo& info) {
   return os.str();
 }
 
+void check_param(const PlantParamInfo& info, double value) {
+  const bool below = info.min_exclusive ? !(value > info.min) : !(value >= info.min);
+  if (!std::isfinite(value) || below || !(value <= info.max)) {
+    std::ostringstream os;
+    os << info.name << " = " << value << " is outside the allowed range " << describe_range(info) << " ("
+       << info.doc << ")";
+    throw std::invalid_argument(os.str());
+  }
+}
+
 void validate(const PlantParams& params) {
   for (std::size_t i = 0; i < kPlantParamCount; ++i) {
-    const PlantParamInfo& info = kPlantParamTable[i];
-    const double value = params.*(info.member);
-    const bool below = info.min_exclusive ? !(value > info.min) : !(value >= info.min);
-    if (!std::isfinite(value) || below || !(value <= info.max)) {
-      std::ostringstream os;
-      os << info.name << " = " << value << " is outside the allowed range " << describe_range(info)
-         << " (" << info.doc << ")";
-      throw std::invalid_argument(os.str());
-    }
+    check_param(kPlantParamTable[i], params.*(kPlantParamTable[i].member));
   }
   if (!(params.patch_gap_m < params.patch_span_m)) {
     throw std::invalid_argument("patch_gap_m must be smaller than patch_span_m (the patches need a length)");

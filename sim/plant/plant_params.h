@@ -58,6 +58,9 @@ extern const std::size_t kPlantParamCount;
 /// (non-finite, out of range, or geometrically inconsistent).
 void validate(const PlantParams& params);
 
+/// Throws std::invalid_argument if value is non-finite or outside info's range.
+void check_param(const PlantParamInfo& info, double value);
+
 /// Human-readable allowed range of one parameter, e.g. "(0, 100] kg".
 std::string describe_range(const PlantParamInfo& info);
 

@@ -93,12 +93,14 @@ SideForces ShearFriction::side(double v_m_s, double yaw_rate_rad_s, double omega
       for (int i = 0; i < _nodes; ++i) {
         const double xc = wheel_line_m + _x_m[i];
         const double slide_y = v_m_s + yaw_rate_rad_s * xc - tread_m_s;
-        const double slide = std::hypot(slide_x, slide_y);
+        // sqrt rather than hypot: the terms are well scaled and this is the innermost loop.
+        const double slide = std::sqrt(slide_x * slide_x + slide_y * slide_y);
         if (slide == 0.0) continue;  // no sliding, no shear force
         // Saturated stress when the wheel is stopped (infinite residence time).
         double tau = _p_mu_pa;
         if (rolling) {
-          const double jn = std::hypot(ax * xc + bx, ay * xc + by);
+          const double jx = ax * xc + bx, jy = ay * xc + by;
+          const double jn = std::sqrt(jx * jx + jy * jy);
           tau = -_p_mu_pa * std::expm1(-jn * _inv_shear_modulus);
         }
         const double k = -tau * _wx[i] / slide;

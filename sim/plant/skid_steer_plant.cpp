@@ -2,6 +2,10 @@
 #include "sim/plant/skid_steer_plant.h"
 
 #include <algorithm>
+#include <array>
+#include <mutex>
+#include <utility>
+#include <vector>
 #include <cmath>
 #include <stdexcept>
 
@@ -15,6 +19,26 @@ constexpr double kStiffnessFloorRadS = 0.05;
 // Explicit RK4 is stable for h * lambda up to ~2.78; keep a margin.
 constexpr double kStableStepLambda = 1.5;
 constexpr int kMaxSubsteps = 64;
+
+// Building a table costs a few thousand quadratures (milliseconds), more than simulating seconds
+// with it; plants with the same contact parameters share one. The table is a pure function of
+// these parameters, so the cache holds no behaviour, only work already done.
+std::shared_ptr<const FrictionTable> shared_table(const PlantParams& p, const ShearFriction& friction) {
+  using Key = std::array<double, 10>;
+  const Key key = {p.wheel_radius_m, p.track_m, p.patch_width_m, p.patch_span_m, p.patch_gap_m,
+                   p.shear_modulus_m, p.alpha, p.mass_kg * p.gravity_m_s2, p.friction_coeff,
+                   static_cast<double>(friction.nodes())};
+  static std::mutex mutex;
+  static std::vector<std::pair<Key, std::shared_ptr<const FrictionTable>>> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  for (const auto& entry : cache) {
+    if (entry.first == key) return entry.second;
+  }
+  auto table = std::make_shared<const FrictionTable>(friction);
+  if (cache.size() >= 8) cache.erase(cache.begin());
+  cache.emplace_back(key, table);
+  return table;
+}
 }  // namespace
 
 SkidSteerPlant::SkidSteerPlant(const PlantParams& params, FrictionModel friction)
@@ -35,7 +59,7 @@ SkidSteerPlant::SkidSteerPlant(const PlantParams& params, FrictionModel friction
   const double l = p.patch_length_m();
   _small_slip_stiffness = r2 * p.contact_pressure_pa() * p.friction_coeff * p.patch_width_m * l * l /
                           (p.shear_modulus_m * p.wheel_radius_m);
-  if (_model == FrictionModel::kTable) _table.reset(new FrictionTable(_friction));
+  if (_model == FrictionModel::kTable) _table = shared_table(_params, _friction);
 }
 
 double SkidSteerPlant::speed_m_s() const {

@@ -72,7 +72,7 @@ class SkidSteerPlant {
   FrictionModel _model;
   control::PwmMap _pwm_map;
   ShearFriction _friction;
-  std::unique_ptr<FrictionTable> _table;
+  std::shared_ptr<const FrictionTable> _table;  // shared between plants with the same contact geometry
   PlantState _state{};
   int _last_substeps{1};
   // Derived constants.

@@ -1,0 +1,55 @@
+# The Python extension megarover._core: translation only. Every bindings/register_<name>.cpp is
+# compiled in and its register_<name>(m) called from _core.cpp through a generated list, so adding
+# a binding file is the only step. MEGAROVER_BINDINGS restricts the set (for partial builds).
+find_package(Python 3.11 COMPONENTS Interpreter Development.Module REQUIRED)
+execute_process(
+  COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+  OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+find_package(nanobind CONFIG REQUIRED)
+
+set(MEGAROVER_BINDINGS "" CACHE STRING "Binding names to build (empty: every bindings/register_*.cpp)")
+
+# Registration order: submodules that others extend come first.
+set(_order plant util math sensing nmea estimation control guidance link log app)
+file(GLOB _files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/register_*.cpp)
+set(_found "")
+foreach(f IN LISTS _files)
+  get_filename_component(_stem ${f} NAME_WE)
+  string(REPLACE "register_" "" _name ${_stem})
+  if(NOT MEGAROVER_BINDINGS OR _name IN_LIST MEGAROVER_BINDINGS)
+    list(APPEND _found ${_name})
+  endif()
+endforeach()
+set(_names "")
+foreach(n IN LISTS _order)
+  if(n IN_LIST _found)
+    list(APPEND _names ${n})
+  endif()
+endforeach()
+foreach(n IN LISTS _found)
+  if(NOT n IN_LIST _names)
+    list(APPEND _names ${n})
+  endif()
+endforeach()
+
+set(_sources ${CMAKE_CURRENT_SOURCE_DIR}/_core.cpp)
+set(_list "")
+set(_libs rover_sim)
+foreach(n IN LISTS _names)
+  list(APPEND _sources ${CMAKE_CURRENT_SOURCE_DIR}/register_${n}.cpp)
+  string(APPEND _list "MEGAROVER_BINDING(${n})\n")
+  set(_area ${n})
+  if(n STREQUAL "nmea")
+    set(_area sensing)
+  endif()
+  if(TARGET rover_${_area})
+    list(APPEND _libs rover_${_area})
+  endif()
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/binding_list.inc CONTENT "${_list}")
+
+nanobind_add_module(_core NB_STATIC ${_sources})
+target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(_core PRIVATE ${_libs})
+set_target_properties(_core PROPERTIES CXX_STANDARD 17)
+install(TARGETS _core LIBRARY DESTINATION megarover)
