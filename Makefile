@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 HOST_BUILD := build/host
 JOBS ?= 2
 
-.PHONY: demo test venv install host-test py-test lint bench clean fuzz
+.PHONY: demo test venv install host-test avr-check py-test lint bench clean fuzz
 
 $(VENV)/.created:
 	$(PYTHON) -m venv $(VENV)
@@ -27,13 +27,17 @@ host-test:
 	cmake --build $(HOST_BUILD) -j $(JOBS)
 	ctest --test-dir $(HOST_BUILD) --output-on-failure
 
+# firmware/core must compile for the ATmega2560 with no heap and no C++ library.
+avr-check:
+	firmware/avr/check_core.sh build/avr-core
+
 py-test: install
 	$(VENV)/bin/pytest -q
 
 lint: install
 	$(VENV)/bin/ruff check src tests bench
 
-test: host-test lint py-test
+test: host-test avr-check lint py-test
 
 bench: install
 	$(PY) bench/bench_plant.py
