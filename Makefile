@@ -42,5 +42,13 @@ test: host-test avr-check lint py-test
 bench: install
 	$(PY) bench/bench_plant.py
 
+# libFuzzer (Debian clang) on the NMEA parser and the frame decoder, FUZZ_SECONDS per target.
+FUZZ_SECONDS ?= 60
+fuzz:
+	cmake -S . -B build/fuzz -G Ninja -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+	  -DMEGAROVER_FUZZ=ON -DMEGAROVER_TESTS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DMEGAROVER_FUZZ_SECONDS=$(FUZZ_SECONDS) > /dev/null
+	cmake --build build/fuzz --target run_fuzz
+
 clean:
 	rm -rf build out
