@@ -35,8 +35,10 @@ def write_core(root: Path, files: dict[str, str]) -> Path:
 
 
 def test_clean_core_passes(tmp_path):
-    src = write_core(tmp_path / "src", {"util/ok.h": "#pragma once\n#include <stdint.h>\n",
-                                        "util/ok.cpp": '#include "rover/util/ok.h"\nint f(int x) { return x; }\n'})
+    src = write_core(tmp_path / "src", {
+        "util/ok.h": "#pragma once\n#include <stdint.h>\n",
+        "util/ok.cpp": '#include "rover/util/ok.h"\nint f(int x) { return x; }\n',
+    })
     result = run_check(src, tmp_path)
     assert result.returncode == 0, result.stderr
     assert "2 sources" not in result.stdout and "1 sources" in result.stdout
