@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "register.h"
+#include "repr.h"
 #include "rover/estimation/dead_reckoning.h"
 #include "rover/estimation/ekf.h"
 #include "rover/estimation/gps_locator.h"
@@ -27,35 +28,10 @@
 #include "rover/math/matrix.h"
 
 namespace nb = nanobind;
+using megarover_bindings::Repr;
 using namespace rover::estimation;
 
 namespace {
-
-// Builds "Name(a=1, b=0.5, c=Enum.x)" for the __repr__ of plain structs.
-class Repr {
- public:
-  explicit Repr(const char* name) { _os << name << "("; }
-  template <typename T>
-  Repr& field(const char* name, const T& value) {
-    _os << (_first ? "" : ", ") << name << "=";
-    _first = false;
-    if constexpr (std::is_enum_v<T>) {
-      _os << nb::str(nb::cast(value)).c_str();
-    } else if constexpr (std::is_same_v<T, bool>) {
-      _os << (value ? "True" : "False");
-    } else if constexpr (std::is_integral_v<T>) {
-      _os << static_cast<long long>(value);
-    } else {
-      _os << value;
-    }
-    return *this;
-  }
-  std::string str() { return _os.str() + ")"; }
-
- private:
-  std::ostringstream _os;
-  bool _first{true};
-};
 
 template <uint8_t N>
 std::vector<std::vector<float>> rows_of(const rover::math::Mat<N, N>& m) {

@@ -12,41 +12,15 @@
 #include <type_traits>
 
 #include "register.h"
+#include "repr.h"
 #include "rover/sensing/geodetic.h"
 #include "rover/sensing/nmea_parser.h"
 
 namespace nb = nanobind;
+using megarover_bindings::Repr;
 using namespace rover::sensing;
 
 namespace {
-
-// "Name(a=1, b=0.5, c=NmeaTalker.gp)" for the __repr__ of plain structs.
-class Repr {
- public:
-  explicit Repr(const char* name) { _os << name << "("; }
-  template <typename T>
-  Repr& field(const char* name, const T& value) {
-    _os << (_first ? "" : ", ") << name << "=";
-    _first = false;
-    if constexpr (std::is_enum_v<T> || std::is_class_v<T>) {
-      _os << nb::repr(nb::cast(value)).c_str();
-    } else if constexpr (std::is_same_v<T, bool>) {
-      _os << (value ? "True" : "False");
-    } else if constexpr (std::is_same_v<T, char>) {
-      _os << nb::repr(nb::cast(value)).c_str();
-    } else if constexpr (std::is_integral_v<T>) {
-      _os << static_cast<long long>(value);
-    } else {
-      _os << value;
-    }
-    return *this;
-  }
-  std::string str() { return _os.str() + ")"; }
-
- private:
-  std::ostringstream _os;
-  bool _first{true};
-};
 
 // One list of fields per struct drives both def_rw and __repr__: LIST(X, Type) expands X(Type, f).
 #define ROVER_GEO_POINT(X, T) X(T, lat_e7) X(T, lon_e7)

@@ -13,6 +13,7 @@
 #include <type_traits>
 
 #include "register.h"
+#include "repr.h"
 #include "rover/sensing/compass.h"
 #include "rover/sensing/encoder_speed.h"
 #include "rover/sensing/gyro.h"
@@ -20,35 +21,10 @@
 #include "rover/sensing/sonar.h"
 
 namespace nb = nanobind;
+using megarover_bindings::Repr;
 using namespace rover::sensing;
 
 namespace {
-
-// Builds "Name(a=1, b=0.5, c=Enum.x)" for the __repr__ of plain structs.
-class Repr {
- public:
-  explicit Repr(const char* name) { _os << name << "("; }
-  template <typename T>
-  Repr& field(const char* name, const T& value) {
-    _os << (_first ? "" : ", ") << name << "=";
-    _first = false;
-    if constexpr (std::is_enum_v<T>) {
-      _os << nb::str(nb::cast(value)).c_str();
-    } else if constexpr (std::is_same_v<T, bool>) {
-      _os << (value ? "True" : "False");
-    } else if constexpr (std::is_integral_v<T>) {
-      _os << static_cast<long long>(value);
-    } else {
-      _os << value;
-    }
-    return *this;
-  }
-  std::string str() { return _os.str() + ")"; }
-
- private:
-  std::ostringstream _os;
-  bool _first{true};
-};
 
 // One list of fields per struct drives both def_rw and __repr__: LIST(X, Type) expands X(Type, f).
 #define ROVER_ENCODER_SPEED_PARAMS(X, T) \

@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: MIT
+#include "rover/control/pid.h"
+
+#include "rover/util/scalar.h"
+
+namespace rover {
+namespace control {
+
+float Pid::update(float setpoint, float measurement, float dt_s, float feedforward) {
+  if (!(dt_s > 0.0f) || !util::is_finite(setpoint) || !util::is_finite(measurement)) return _output;
+  const float rate = _has_prev_measurement ? (measurement - _prev_measurement) / dt_s : 0.0f;
+  _prev_measurement = measurement;
+  _has_prev_measurement = true;
+  return update_error(setpoint - measurement, rate, dt_s, feedforward);
+}
+
+float Pid::update_with_rate(float setpoint, float measurement, float measurement_rate, float dt_s,
+                            float feedforward) {
+  if (!util::is_finite(setpoint) || !util::is_finite(measurement)) return _output;
+  return update_error(setpoint - measurement, measurement_rate, dt_s, feedforward);
+}
+
+float Pid::update_error(float error, float measurement_rate, float dt_s, float feedforward) {
+  if (!(dt_s > 0.0f) || !util::is_finite(error) || !util::is_finite(measurement_rate) ||
+      !util::is_finite(feedforward) || !util::is_finite(dt_s)) {
+    return _output;
+  }
+  const PidParams& p = _params;
+
+  // The D input: -d(measurement)/dt by default (no kick on set-point steps or angle wraps);
+  // the seed differentiates the error instead.
+  float d_input;
+  if (p.derivative_on_error) {
+    d_input = _has_prev_error ? (error - _prev_error) / dt_s : 0.0f;
+  } else {
+    d_input = -measurement_rate;
+  }
+  if (p.derivative_filter_s > 0.0f && _has_prev_error) {
+    _rate_filtered += (d_input - _rate_filtered) * (dt_s / (p.derivative_filter_s + dt_s));
+  } else {
+    _rate_filtered = d_input;
+  }
+  _prev_error = error;
+  _has_prev_error = true;
+
+  const float p_term = p.kp * error;
+  const float d_term = p.kd * _rate_filtered;
+  const float increment = p.ki * error * dt_s;
+  const float candidate = util::clamp(_integral + increment, p.integral_min, p.integral_max);
+  const float unclamped = feedforward + p_term + candidate + d_term;
+
+  // Conditional integration: integrate unless that would push further into the active clamp.
+  const bool pushing_up = unclamped > p.out_max && increment > 0.0f;
+  const bool pushing_down = unclamped < p.out_min && increment < 0.0f;
+  if (!p.anti_windup || !(pushing_up || pushing_down)) _integral = candidate;
+
+  const float total = feedforward + p_term + _integral + d_term;
+  _output = util::clamp(total, p.out_min, p.out_max);
+  _saturated = total > p.out_max || total < p.out_min;
+  return _output;
+}
+
+void Pid::reset() {
+  _integral = 0.0f;
+  _output = 0.0f;
+  _rate_filtered = 0.0f;
+  _prev_error = 0.0f;
+  _prev_measurement = 0.0f;
+  _has_prev_measurement = false;
+  _has_prev_error = false;
+  _saturated = false;
+}
+
+void Pid::set_integral(float integral) {
+  if (!util::is_finite(integral)) return;
+  _integral = util::clamp(integral, _params.integral_min, _params.integral_max);
+}
+
+}  // namespace control
+}  // namespace rover

@@ -1,0 +1,224 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Artificial potential field guidance (MODEL.md section 13; seed III.C, Table 5 read in SI).
+//
+// kDefault: conic attraction (quadratic inside d_q), one repulsion law for every sonar with cut-off d0,
+//   f_k = K_o (1/d_k - 1/d0) (p - q_k)/d_k^3; speed = min(|f|, v_max, K_t) (repulsion steers, it does
+//   not accelerate), scaled down by the free length of the swept corridor ahead and by the heading
+//   error. Stagnation (|f| < eps K_t for a while, or no Delta of progress within T_w) starts an escape
+//   that follows the obstacle boundary (Bug2-style) and leaves only once the robot is Delta_leave
+//   closer to the target than where it got stuck AND a corridor of the robot's width towards the
+//   target is free of remembered points.
+//   Why this escape: a U pocket, a long wall and a gap narrower than the robot all trap the field at
+//   a point whose way out is around the obstacle. Following the boundary gets round any of them; the
+//   best-distance rule stops the robot from dropping back into the same minimum; the corridor test
+//   is what tells a gap that "looks" open (the middle cone sees through it at close range) from one
+//   the robot fits through. A virtual obstacle at the minimum was rejected: a long wall needs many of
+//   them and a fixed-size store runs out.
+//   Memory: the sonars only look +-45 deg ahead, so echoes are kept (32 points, thinned to 6 cm,
+//   forgotten after 10 s, only from within 1.2 m where the cone's bearing error is small). It gives
+//   the boundary to follow, the leave corridor, and, outside the sonars' field only, a short-range
+//   repulsion and the clearance of edges already passed. Inside the field current echoes win: a
+//   remembered cone artefact must not close a passable gap.
+// kSeed: the seed's laws (side K_LR (p-q)/d^2, middle K_M (p-q)/d^3, no cut-off), its per-sample
+//   "local minimum" rule |f| < v_min -> v_esc, phi - sgn(g) K_g |g|, its Table 5 constants in SI.
+//   Printing errors that make it unusable (attraction sign, arctan(fx/fy): SEED_ERRATA #28-29) are
+//   corrected, so it is the baseline the seed's robot actually ran.
+#include <stdint.h>
+
+#include "rover/math/vec2.h"
+
+namespace rover {
+namespace guidance {
+
+enum class FieldVariant : uint8_t { kSeed = 0, kDefault = 1 };
+
+/// What the guidance is doing this tick.
+enum class FieldMode : uint8_t {
+  kAttract = 0,  ///< following the field towards the target
+  kEscape = 1,   ///< escaping a local minimum (boundary following; seed: the turn-away rule)
+  kReached = 2,  ///< within reach_distance_m of the target: stopped
+};
+
+/// Name of a mode for logs ("attract", "escape", "reached").
+const char* field_mode_name(FieldMode mode);
+
+/// One sonar echo this tick, already in the world frame.
+struct ObstaclePoint {
+  /// Echo point q_k, world ENU [m].
+  math::Vec2 position_m{};
+  /// Beam axis of the sonar that saw it, CCW from the robot's forward axis [rad] (+pi/6 = left).
+  float bearing_rad{0.0f};
+};
+
+struct PotentialFieldParams {
+  FieldVariant variant{FieldVariant::kDefault};
+  /// Attraction K_t: the field speed far from the target [m/s].
+  float attraction_gain_m_s{0.6f};
+  /// Inside this distance the attraction is quadratic, K_t (p_t - p)/d_q; 0 = conic everywhere [m].
+  float quadratic_radius_m{0.6f};
+  /// Speed limit v_max (the default variant also caps the field speed at K_t) [m/s].
+  float speed_max_m_s{0.8f};
+  /// Stop when the target is closer than d_min [m].
+  float reach_distance_m{0.30f};
+  /// Once reached, stay stopped until the target is farther than d_min + this (hysteresis) [m].
+  float reach_release_m{0.20f};
+
+  /// Repulsion K_o of the default law (units so that f is in m/s) [m^4/s].
+  float repulsion_gain{0.035f};
+  /// Cut-off d0: echoes farther than this do not repel [m].
+  float influence_distance_m{1.0f};
+  /// Cut-off for remembered points outside the sonars' +-45 deg field (same law): short, so that
+  /// the edges of a passable gap guard the sides without closing the gap [m].
+  float unseen_influence_distance_m{0.4f};
+
+  /// Seed: side-sonar gain K_LR (|f| = K_LR/d) [m^2/s].
+  float seed_side_gain{0.04f};
+  /// Seed: middle-sonar gain K_M (|f| = K_M/d^2) [m^3/s].
+  float seed_middle_gain{0.032f};
+  /// Seed: |f| below this is taken as a local minimum, v_min [m/s].
+  float seed_local_min_speed_m_s{0.60f};
+  /// Seed: escape speed v_esc [m/s].
+  float seed_escape_speed_m_s{0.55f};
+  /// Seed: escape turn gain K_gamma (turn K_gamma * pi/6 = pi/2 away) [-].
+  float seed_escape_gain{3.0f};
+
+  /// Stagnation when |f| < eps K_t for stagnation_hold_s [-].
+  float stagnation_force_ratio{0.15f};
+  /// ... held this long [s].
+  float stagnation_hold_s{0.5f};
+  /// Stagnation when the target distance has not dropped by Delta ...  [m]
+  float progress_distance_m{0.10f};
+  /// ... within T_w [s].
+  float progress_window_s{3.0f};
+
+  /// Boundary following: distance kept from the remembered boundary. Cone echoes are placed on the
+  /// beam axis, i.e. up to ~0.2 m short of a wall seen obliquely, so the real gap is larger [m].
+  float follow_distance_m{0.35f};
+  /// Boundary following: extra distance while the followed point is behind the robot (rounding a
+  /// convex end the sonars no longer see) [m].
+  float follow_corner_margin_m{0.10f};
+  /// Boundary following: cruise speed [m/s].
+  float follow_speed_m_s{0.30f};
+  /// Boundary following: steering per metre of distance error [rad/m], saturated at 1 rad.
+  float follow_gain_rad_m{4.0f};
+  /// Remembered points farther than this are not followed [m].
+  float follow_range_m{1.0f};
+  /// Leave the boundary only when this much closer to the target than where the escape began [m].
+  float leave_margin_m{0.10f};
+  /// Half-width of the free corridor required towards the target (robot half-width + margin) [m].
+  float corridor_half_width_m{0.20f};
+  /// Length of that corridor (capped at the target distance) [m].
+  float corridor_length_m{1.0f};
+  /// An escape longer than this switches the side followed [s].
+  float escape_timeout_s{60.0f};
+  /// Follow side when the obstacle is dead ahead: +1 keeps it on the left (turn right), -1 on the right.
+  int8_t default_follow_side{1};
+
+  /// Remembered obstacle points are forgotten after this [s].
+  float memory_time_s{10.0f};
+  /// Echoes farther than this from the robot are not remembered: a 30 deg cone places a point up
+  /// to 0.26 x range sideways of the real reflector [m].
+  float memory_max_range_m{1.2f};
+  /// A new point closer than this to a remembered one refreshes it instead of taking a slot [m].
+  float memory_spacing_m{0.06f};
+
+  /// Speed is zero when the nearest echo within +-45 deg ahead is closer than this [m] ...
+  float stop_clearance_m{0.20f};
+  /// ... and unrestricted beyond this [m].
+  float slow_clearance_m{0.60f};
+  /// Multiply the speed by max(0, cos(heading error)): turn on the spot before driving off.
+  bool turn_slowdown{true};
+};
+
+/// Parameter set of a variant (kSeed: Table 5 in SI, K_t 0.72, v_max 1.0, d_min 0.30).
+PotentialFieldParams potential_field_params(FieldVariant variant);
+
+/// Guidance output for the controller (CascadeMode::kHeading).
+struct FieldCommand {
+  /// Desired speed v_d [m/s] (>= 0).
+  float speed_m_s{0.0f};
+  /// Desired heading phi_d, world ENU, CCW from East [rad].
+  float heading_rad{0.0f};
+  FieldMode mode{FieldMode::kAttract};
+  /// Event: an escape began this tick.
+  bool escape_started{false};
+  /// Event: an escape ended this tick (back to attraction).
+  bool escape_ended{false};
+  /// Event: the target was reached this tick.
+  bool reached{false};
+  /// Total field f = f_t + sum f_k, world ENU [m/s].
+  math::Vec2 force_m_s{};
+  /// Distance to the target [m].
+  float distance_to_target_m{0.0f};
+  /// Side kept towards the obstacle while escaping: +1 left, -1 right, 0 not following.
+  int8_t follow_side{0};
+};
+
+/// Potential-field guidance with escape. State: mode, escape bookkeeping, obstacle memory.
+class PotentialField {
+ public:
+  /// Obstacle points used per update() (more are ignored).
+  static constexpr uint8_t kMaxPoints = 8;
+  /// Remembered obstacle points (default variant).
+  static constexpr uint8_t kMemorySize = 32;
+
+  explicit PotentialField(const PotentialFieldParams& params = PotentialFieldParams());
+
+  /// One guidance step. position_m/yaw_rad: robot pose estimate (world ENU); target_m: world ENU;
+  /// points: this tick's sonar echoes in the world frame (count <= kMaxPoints used); now_us: clock.
+  FieldCommand update(const math::Vec2& position_m, float yaw_rad, const math::Vec2& target_m,
+                      const ObstaclePoint* points, uint8_t count, uint32_t now_us);
+
+  /// Attraction f_t at p for target p_t [m/s].
+  math::Vec2 attraction(const math::Vec2& position_m, const math::Vec2& target_m) const;
+  /// Repulsion of one echo at p, with the variant's law (0 beyond the cut-off) [m/s].
+  math::Vec2 repulsion(const math::Vec2& position_m, const ObstaclePoint& point) const;
+
+  /// Forget everything (mode, escape, memory).
+  void reset();
+  FieldMode mode() const { return _mode; }
+  /// Number of remembered obstacle points.
+  uint8_t memory_count() const;
+  /// Remembered point in slot i (< kMemorySize), world ENU [m]; false if the slot is empty.
+  bool memory_point(uint8_t i, math::Vec2* out) const;
+  const PotentialFieldParams& params() const { return _params; }
+  void set_params(const PotentialFieldParams& params) { _params = params; }
+
+ private:
+  struct Remembered {
+    math::Vec2 position_m{};
+    uint32_t seen_us{0};
+    bool used{false};
+  };
+
+  void remember(const math::Vec2& q, uint32_t now_us);
+  void forget_old(uint32_t now_us);
+  bool nearest_remembered(const math::Vec2& p, math::Vec2* q, float* d) const;
+  bool corridor_free(const math::Vec2& p, const math::Vec2& target_m, float distance_m) const;
+  void start_escape(const math::Vec2& p, float yaw_rad, const ObstaclePoint* points, uint8_t count,
+                    float distance_m, uint32_t now_us);
+  float follow_heading(const math::Vec2& p, float yaw_rad) const;
+  float clearance_ahead(const math::Vec2& p, float yaw_rad, const ObstaclePoint* points, uint8_t count) const;
+  math::Vec2 unseen_repulsion(const math::Vec2& p, float yaw_rad) const;
+  FieldCommand seed_step(const math::Vec2& p, float yaw_rad, const ObstaclePoint* points, uint8_t count,
+                         FieldCommand cmd);
+
+  PotentialFieldParams _params;
+  FieldMode _mode{FieldMode::kAttract};
+  math::Vec2 _target{};
+  bool _has_target{false};
+  // Stagnation bookkeeping.
+  float _progress_ref_m{0.0f};
+  uint32_t _progress_ref_us{0};
+  uint32_t _weak_since_us{0};
+  bool _weak{false};
+  // Escape bookkeeping.
+  float _hit_distance_m{0.0f};
+  uint32_t _escape_start_us{0};
+  int8_t _side{1};
+  Remembered _memory[kMemorySize];
+};
+
+}  // namespace guidance
+}  // namespace rover

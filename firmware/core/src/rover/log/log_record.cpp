@@ -1,0 +1,345 @@
+// SPDX-License-Identifier: MIT
+#include "rover/log/log_record.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "rover/log/fixed_text.h"
+#include "rover/util/quantize.h"
+#include "rover/util/scalar.h"
+
+namespace rover {
+namespace log {
+namespace {
+
+// Column indexes, in table order.
+enum Col : uint8_t {
+  kTMs, kVLeft, kVRight, kTicksLeft, kTicksRight, kYawRate, kYaw, kCompassYaw, kCompassValid,
+  kGyroValid, kSonarLeft, kSonarMiddle, kSonarRight, kSonarLeftStatus, kSonarMiddleStatus,
+  kSonarRightStatus, kLineCode, kGpsLat, kGpsLon, kGpsQuality, kGpsSatellites, kGpsHdop, kGpsAge,
+  kEstX, kEstY, kEstYaw, kCmdV, kCmdYawRate, kPwmLeft, kPwmRight, kDirLeft, kDirRight, kMode,
+  kObserver, kFailsafe, kGuidanceState, kTargetX, kTargetY, kLinkLost, kLinkRejected, kColEnd
+};
+static_assert(kColEnd == kColumnCount, "kColumnCount matches the column enum");
+
+constexpr ColumnKind kU = ColumnKind::kUnsigned;
+constexpr ColumnKind kI = ColumnKind::kInteger;
+constexpr ColumnKind kR = ColumnKind::kReal;
+
+// Ranges are generous physical bounds: they bound the row length, not the robot. Every real
+// column stays below 5.12e6 raw units, where float(raw) / 10^d and back is exact for all d <= 4,
+// so format -> parse -> format reproduces the text (a float cannot hold 1 mm beyond ~8 km).
+constexpr ColumnSpec kColumns[kColumnCount] = {
+    {"t_ms", kU, 0, 0, 0},
+    {"v_left_m_s", kR, 3, -99999, 99999},
+    {"v_right_m_s", kR, 3, -99999, 99999},
+    {"ticks_left", kI, 0, INT32_MIN, INT32_MAX},
+    {"ticks_right", kI, 0, INT32_MIN, INT32_MAX},
+    {"yaw_rate_rad_s", kR, 4, -999999, 999999},
+    {"yaw_rad", kR, 4, -99999, 99999},
+    {"compass_yaw_rad", kR, 4, -99999, 99999},
+    {"compass_valid", kI, 0, 0, 1},
+    {"gyro_valid", kI, 0, 0, 1},
+    {"sonar_left_m", kR, 3, 0, 99999},
+    {"sonar_middle_m", kR, 3, 0, 99999},
+    {"sonar_right_m", kR, 3, 0, 99999},
+    {"sonar_left_status", kI, 0, 0, 7},
+    {"sonar_middle_status", kI, 0, 0, 7},
+    {"sonar_right_status", kI, 0, 0, 7},
+    {"line_code", kI, 0, 0, 7},
+    {"gps_lat_deg", kI, 7, -900000000, 900000000},
+    {"gps_lon_deg", kI, 7, -1800000000, 1800000000},
+    {"gps_quality", kI, 0, 0, 255},
+    {"gps_satellites", kI, 0, 0, 255},
+    {"gps_hdop", kR, 2, 0, 9999},
+    {"gps_age_ms", kU, 0, 0, 0},
+    {"est_x_m", kR, 3, -4999999, 4999999},
+    {"est_y_m", kR, 3, -4999999, 4999999},
+    {"est_yaw_rad", kR, 4, -99999, 99999},
+    {"cmd_v_m_s", kR, 3, -99999, 99999},
+    {"cmd_yaw_rate_rad_s", kR, 4, -999999, 999999},
+    {"pwm_left", kI, 0, 0, 255},
+    {"pwm_right", kI, 0, 0, 255},
+    {"dir_left", kI, 0, 0, 3},
+    {"dir_right", kI, 0, 0, 3},
+    {"mode", kI, 0, 0, 1},
+    {"observer", kI, 0, 0, 3},
+    {"failsafe", kI, 0, 0, 1},
+    {"guidance_state", kI, 0, 0, 255},
+    {"target_x_m", kR, 3, -4999999, 4999999},
+    {"target_y_m", kR, 3, -4999999, 4999999},
+    {"link_lost", kU, 0, 0, 0},
+    {"link_rejected", kU, 0, 0, 0},
+};
+
+constexpr float kPow10f[5] = {1.0f, 10.0f, 100.0f, 1000.0f, 10000.0f};
+
+// --- compile-time sizes, so kMaxRowChars / kHeaderChars in the header cannot drift ---
+
+constexpr size_t strlen_constexpr(const char* s) {
+  size_t n = 0;
+  while (s[n] != '\0') ++n;
+  return n;
+}
+constexpr size_t digits_of(uint32_t v) {
+  size_t n = 1;
+  while (v >= 10u) {
+    v /= 10u;
+    ++n;
+  }
+  return n;
+}
+constexpr uint32_t magnitude(int32_t v) { return v < 0 ? 0u - static_cast<uint32_t>(v) : static_cast<uint32_t>(v); }
+constexpr size_t fixed_width(int32_t raw, uint8_t decimals) {
+  return (raw < 0 ? 1u : 0u) +
+         (digits_of(magnitude(raw)) > decimals ? digits_of(magnitude(raw)) : decimals + 1u) +
+         (decimals > 0 ? 1u : 0u);
+}
+constexpr size_t column_width(const ColumnSpec& c) {
+  return c.kind == ColumnKind::kUnsigned
+             ? 10u
+             : (fixed_width(c.min_raw, c.decimals) > fixed_width(c.max_raw, c.decimals)
+                    ? fixed_width(c.min_raw, c.decimals)
+                    : fixed_width(c.max_raw, c.decimals));
+}
+constexpr size_t max_row_chars() {
+  size_t n = kColumnCount;  // separators: kColumnCount - 1 commas and the '\n'
+  for (uint8_t i = 0; i < kColumnCount; ++i) n += column_width(kColumns[i]);
+  return n;
+}
+constexpr size_t header_chars() {
+  size_t n = kColumnCount;
+  for (uint8_t i = 0; i < kColumnCount; ++i) n += strlen_constexpr(kColumns[i].name);
+  return n;
+}
+static_assert(max_row_chars() == kMaxRowChars, "kMaxRowChars must equal the table's worst case");
+static_assert(header_chars() == kHeaderChars, "kHeaderChars must equal the header's length");
+
+// Value of one column, in whichever member its kind uses.
+struct Cell {
+  uint32_t u{0};
+  int32_t i{0};
+  float f{0.0f};
+};
+
+Cell get_cell(const LogRecord& r, uint8_t col) {
+  Cell c;
+  switch (col) {
+    case kTMs: c.u = r.t_ms; break;
+    case kVLeft: c.f = r.v_left_m_s; break;
+    case kVRight: c.f = r.v_right_m_s; break;
+    case kTicksLeft: c.i = r.ticks_left; break;
+    case kTicksRight: c.i = r.ticks_right; break;
+    case kYawRate: c.f = r.yaw_rate_rad_s; break;
+    case kYaw: c.f = r.yaw_rad; break;
+    case kCompassYaw: c.f = r.compass_yaw_rad; break;
+    case kCompassValid: c.i = r.compass_valid ? 1 : 0; break;
+    case kGyroValid: c.i = r.gyro_valid ? 1 : 0; break;
+    case kSonarLeft: c.f = r.sonar_left_m; break;
+    case kSonarMiddle: c.f = r.sonar_middle_m; break;
+    case kSonarRight: c.f = r.sonar_right_m; break;
+    case kSonarLeftStatus: c.i = r.sonar_left_status; break;
+    case kSonarMiddleStatus: c.i = r.sonar_middle_status; break;
+    case kSonarRightStatus: c.i = r.sonar_right_status; break;
+    case kLineCode: c.i = r.line_code; break;
+    case kGpsLat: c.i = r.gps_lat_e7; break;
+    case kGpsLon: c.i = r.gps_lon_e7; break;
+    case kGpsQuality: c.i = r.gps_quality; break;
+    case kGpsSatellites: c.i = r.gps_satellites; break;
+    case kGpsHdop: c.f = r.gps_hdop; break;
+    case kGpsAge: c.u = r.gps_age_ms; break;
+    case kEstX: c.f = r.est_x_m; break;
+    case kEstY: c.f = r.est_y_m; break;
+    case kEstYaw: c.f = r.est_yaw_rad; break;
+    case kCmdV: c.f = r.cmd_v_m_s; break;
+    case kCmdYawRate: c.f = r.cmd_yaw_rate_rad_s; break;
+    case kPwmLeft: c.i = r.pwm_left; break;
+    case kPwmRight: c.i = r.pwm_right; break;
+    case kDirLeft: c.i = r.dir_left; break;
+    case kDirRight: c.i = r.dir_right; break;
+    case kMode: c.i = r.mode; break;
+    case kObserver: c.i = r.observer; break;
+    case kFailsafe: c.i = r.failsafe ? 1 : 0; break;
+    case kGuidanceState: c.i = r.guidance_state; break;
+    case kTargetX: c.f = r.target_x_m; break;
+    case kTargetY: c.f = r.target_y_m; break;
+    case kLinkLost: c.u = r.link_lost; break;
+    case kLinkRejected: c.u = r.link_rejected; break;
+    default: break;
+  }
+  return c;
+}
+
+// Integer columns were range-checked against the table, so the narrowing casts are exact.
+void set_cell(LogRecord* r, uint8_t col, const Cell& c) {
+  const uint8_t b = static_cast<uint8_t>(c.i);
+  switch (col) {
+    case kTMs: r->t_ms = c.u; break;
+    case kVLeft: r->v_left_m_s = c.f; break;
+    case kVRight: r->v_right_m_s = c.f; break;
+    case kTicksLeft: r->ticks_left = c.i; break;
+    case kTicksRight: r->ticks_right = c.i; break;
+    case kYawRate: r->yaw_rate_rad_s = c.f; break;
+    case kYaw: r->yaw_rad = c.f; break;
+    case kCompassYaw: r->compass_yaw_rad = c.f; break;
+    case kCompassValid: r->compass_valid = c.i != 0; break;
+    case kGyroValid: r->gyro_valid = c.i != 0; break;
+    case kSonarLeft: r->sonar_left_m = c.f; break;
+    case kSonarMiddle: r->sonar_middle_m = c.f; break;
+    case kSonarRight: r->sonar_right_m = c.f; break;
+    case kSonarLeftStatus: r->sonar_left_status = b; break;
+    case kSonarMiddleStatus: r->sonar_middle_status = b; break;
+    case kSonarRightStatus: r->sonar_right_status = b; break;
+    case kLineCode: r->line_code = b; break;
+    case kGpsLat: r->gps_lat_e7 = c.i; break;
+    case kGpsLon: r->gps_lon_e7 = c.i; break;
+    case kGpsQuality: r->gps_quality = b; break;
+    case kGpsSatellites: r->gps_satellites = b; break;
+    case kGpsHdop: r->gps_hdop = c.f; break;
+    case kGpsAge: r->gps_age_ms = c.u; break;
+    case kEstX: r->est_x_m = c.f; break;
+    case kEstY: r->est_y_m = c.f; break;
+    case kEstYaw: r->est_yaw_rad = c.f; break;
+    case kCmdV: r->cmd_v_m_s = c.f; break;
+    case kCmdYawRate: r->cmd_yaw_rate_rad_s = c.f; break;
+    case kPwmLeft: r->pwm_left = b; break;
+    case kPwmRight: r->pwm_right = b; break;
+    case kDirLeft: r->dir_left = b; break;
+    case kDirRight: r->dir_right = b; break;
+    case kMode: r->mode = b; break;
+    case kObserver: r->observer = b; break;
+    case kFailsafe: r->failsafe = c.i != 0; break;
+    case kGuidanceState: r->guidance_state = b; break;
+    case kTargetX: r->target_x_m = c.f; break;
+    case kTargetY: r->target_y_m = c.f; break;
+    case kLinkLost: r->link_lost = c.u; break;
+    case kLinkRejected: r->link_rejected = c.u; break;
+    default: break;
+  }
+}
+
+void put_cell(TextWriter* w, const ColumnSpec& s, const Cell& c) {
+  switch (s.kind) {
+    case ColumnKind::kUnsigned: w->put_u32(c.u); break;
+    case ColumnKind::kInteger: w->put_fixed(util::clamp(c.i, s.min_raw, s.max_raw), s.decimals); break;
+    case ColumnKind::kReal:
+      if (isnan(c.f)) {
+        w->put_str("nan");
+      } else {
+        w->put_fixed(util::quantize(c.f, kPow10f[s.decimals], s.min_raw, s.max_raw), s.decimals);
+      }
+      break;
+  }
+}
+
+bool parse_cell(const char* text, size_t len, const ColumnSpec& s, Cell* c) {
+  switch (s.kind) {
+    case ColumnKind::kUnsigned: return parse_u32(text, len, &c->u);
+    case ColumnKind::kInteger: {
+      int32_t raw;
+      if (!parse_fixed(text, len, s.decimals, &raw) || raw < s.min_raw || raw > s.max_raw) return false;
+      c->i = raw;
+      return true;
+    }
+    case ColumnKind::kReal: {
+      if (len == 3 && (text[0] == 'n' || text[0] == 'N') && (text[1] == 'a' || text[1] == 'A') &&
+          (text[2] == 'n' || text[2] == 'N')) {
+        c->f = NAN;
+        return true;
+      }
+      int32_t raw;
+      if (!parse_fixed(text, len, s.decimals, &raw) || raw < s.min_raw || raw > s.max_raw) return false;
+      c->f = static_cast<float>(raw) / kPow10f[s.decimals];
+      return true;
+    }
+  }
+  return false;
+}
+
+// Length without a trailing "\n" / "\r\n".
+size_t strip_eol(const char* line, size_t len) {
+  if (len > 0 && line[len - 1] == '\n') --len;
+  if (len > 0 && line[len - 1] == '\r') --len;
+  return len;
+}
+
+size_t finish(TextWriter* w, char* buf, size_t capacity) {
+  if (w->truncated()) {
+    if (buf != nullptr && capacity > 0) buf[0] = '\0';
+    return 0;
+  }
+  return w->length();
+}
+
+}  // namespace
+
+const ColumnSpec& column_spec(uint8_t i) { return kColumns[i < kColumnCount ? i : kColumnCount - 1]; }
+
+size_t format_header(char* buf, size_t capacity) {
+  TextWriter w(buf, capacity);
+  for (uint8_t i = 0; i < kColumnCount; ++i) {
+    if (i > 0) w.put_char(',');
+    w.put_str(kColumns[i].name);
+  }
+  w.put_char('\n');
+  return finish(&w, buf, capacity);
+}
+
+size_t format_row(const LogRecord& record, char* buf, size_t capacity) {
+  TextWriter w(buf, capacity);
+  for (uint8_t i = 0; i < kColumnCount; ++i) {
+    if (i > 0) w.put_char(',');
+    put_cell(&w, kColumns[i], get_cell(record, i));
+  }
+  w.put_char('\n');
+  return finish(&w, buf, capacity);
+}
+
+ParseStatus parse_row(const char* line, size_t len, LogRecord* out, uint8_t* bad_column) {
+  if (line == nullptr) len = 0;
+  len = strip_eol(line, len);
+  if (len == 0) return ParseStatus::kEmpty;
+  LogRecord r;
+  uint8_t col = 0;
+  size_t start = 0;
+  for (size_t i = 0; i <= len; ++i) {
+    if (i < len && line[i] != ',') continue;
+    if (col >= kColumnCount) {
+      if (bad_column != nullptr) *bad_column = col;
+      return ParseStatus::kTooManyColumns;
+    }
+    Cell c;
+    if (!parse_cell(line + start, i - start, kColumns[col], &c)) {
+      if (bad_column != nullptr) *bad_column = col;
+      return ParseStatus::kBadField;
+    }
+    set_cell(&r, col, c);
+    ++col;
+    start = i + 1;
+  }
+  if (col < kColumnCount) {
+    if (bad_column != nullptr) *bad_column = col;
+    return ParseStatus::kTooFewColumns;
+  }
+  if (out != nullptr) *out = r;
+  return ParseStatus::kOk;
+}
+
+bool is_header(const char* line, size_t len) {
+  if (line == nullptr) return false;
+  len = strip_eol(line, len);
+  size_t pos = 0;
+  for (uint8_t i = 0; i < kColumnCount; ++i) {
+    if (i > 0) {
+      if (pos >= len || line[pos] != ',') return false;
+      ++pos;
+    }
+    const size_t n = strlen(kColumns[i].name);
+    if (len - pos < n || memcmp(line + pos, kColumns[i].name, n) != 0) return false;
+    pos += n;
+  }
+  return pos == len;
+}
+
+}  // namespace log
+}  // namespace rover
