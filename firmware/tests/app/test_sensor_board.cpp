@@ -355,3 +355,25 @@ TEST(SensorBoard, SeedSpeedVariantCountsOver500ms) {
   EXPECT_EQ(board.encoder_left().params().variant, sensing::EncoderSpeedVariant::kPeriod);
   EXPECT_EQ(board.params().frame_period_us, 20000u);
 }
+
+TEST(SensorBoard, CompassSampleBetweenGyroSamplesIsFused) {
+  // Gyro at 100 Hz and compass at 15 Hz rarely land in the same 1 ms tick: a compass sample must
+  // wait for the next fusion step instead of being dropped.
+  SensorBoard board;
+  SensorInputs in;
+  for (uint32_t t_ms = 1; t_ms <= 3000; ++t_ms) {
+    in.clear();
+    if (t_ms % 10 == 0) {
+      in.gyro_z_raw = harness::gyro_raw(0.0, t_ms / 10);
+      in.gyro_fresh = true;
+    }
+    if (t_ms % 66 == 3) {
+      harness::compass_raw(1.0, &in.mag_x_raw, &in.mag_y_raw, &in.mag_z_raw);
+      in.compass_fresh = true;
+    }
+    board.tick(t_ms * 1000u, in);
+  }
+  // 45 compass samples in 3 s; all but the first (which initialises) are fused.
+  EXPECT_GE(board.heading().status().compass_accepted, 40u);
+  EXPECT_NEAR(rover::math::angle_diff_rad(board.heading().yaw_rad(), 1.0f), 0.0f, 0.02f);
+}

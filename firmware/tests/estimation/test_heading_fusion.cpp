@@ -269,3 +269,17 @@ TEST(HeadingFusion, BiasIsClamped) {
   for (int i = 0; i < 5000; ++i) f.step(0.5f, 0.0f, true, kDt);
   EXPECT_FLOAT_EQ(f.bias_rad_s(), 0.05f);
 }
+
+TEST(HeadingFusion, SparseCompassCorrectsAsFastAsADenseOne) {
+  // The compass arrives at a fraction of the gyro rate (15 Hz vs 100 Hz on the robot). Its gains
+  // act per second of compass time, so learning the bias must not slow down by that ratio.
+  const float bias = 0.02f, yaw = 0.3f, dt = 0.01f;
+  HeadingFusion dense, sparse;
+  for (int k = 0; k < 3000; ++k) {  // 30 s
+    dense.step(bias, yaw, true, dt);
+    sparse.step(bias, yaw, k % 7 == 0, dt);
+  }
+  EXPECT_NEAR(dense.bias_rad_s(), bias, 0.15f * bias);
+  EXPECT_NEAR(sparse.bias_rad_s(), bias, 0.15f * bias);
+  EXPECT_NEAR(angle_diff_rad(sparse.yaw_rad(), yaw), 0.0f, deg_to_rad(0.5f));
+}

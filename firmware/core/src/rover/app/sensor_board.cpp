@@ -207,6 +207,7 @@ void SensorBoard::read_heading(uint32_t now_us, const SensorInputs& in) {
     _compass.update(in.mag_x_raw, in.mag_y_raw, in.mag_z_raw);
     _have_compass = true;
     _compass_us = now_us;
+    _compass_pending = true;  // used by the next fusion step, which may come in a later tick
   }
   // The fusion steps on every gyro sample; without a working gyro, on compass samples with the
   // encoder yaw rate instead (worse, but a frozen MPU6050 must not freeze the heading).
@@ -221,7 +222,8 @@ void SensorBoard::read_heading(uint32_t now_us, const SensorInputs& in) {
     if (!(_alpha > 0.0f) || !(_track_m > 0.0f) || isnan(rate_rad_s)) rate_rad_s = 0.0f;
   }
   const float dt_s = _have_fusion ? static_cast<float>(now_us - _fusion_us) * 1e-6f : 0.0f;
-  const bool compass_good = in.compass_fresh && compass_ok(now_us);
+  const bool compass_good = _compass_pending && compass_ok(now_us);
+  _compass_pending = false;
   _fusion.step(rate_rad_s, _compass.reading().yaw_rad, compass_good, dt_s);
   _have_fusion = true;
   _fusion_us = now_us;

@@ -214,6 +214,7 @@ class SensorBoard {
   bool _have_gyro{false};
   uint32_t _gyro_us{0};
   bool _have_compass{false};
+  bool _compass_pending{false};  // a fresh compass sample not yet given to the fusion
   uint32_t _compass_us{0};
   bool _have_fusion{false};
   uint32_t _fusion_us{0};

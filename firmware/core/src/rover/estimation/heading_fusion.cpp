@@ -28,6 +28,7 @@ void HeadingFusion::clear() {
   _rate_rad_s = 0.0f;
   _initialised = !_params.init_from_compass;
   _status = HeadingFusionStatus();
+  _since_compass_s = 0.0f;
   clear_run();
 }
 
@@ -35,6 +36,7 @@ void HeadingFusion::reset(float yaw_rad) {
   _yaw_rad = util::is_finite(yaw_rad) ? wrap_angle_rad(yaw_rad) : 0.0f;
   _bias_rad_s = _params.initial_bias_rad_s;
   _initialised = true;
+  _since_compass_s = 0.0f;
   clear_run();
 }
 
@@ -58,10 +60,16 @@ float HeadingFusion::step(float gyro_rate_rad_s, float compass_yaw_rad, bool com
 
   const bool usable = compass_valid && util::is_finite(compass_yaw_rad);
   _status.last_accepted = false;
+  // The compass comes slower than the gyro (15 Hz against 100 Hz): its correction gains act on the
+  // time since the previous compass reading, not on this gyro step, or they would be cut by the
+  // ratio of the two rates.
+  _since_compass_s += dt_s;
   if (!usable) {
     ++_status.compass_invalid;
     return _yaw_rad;
   }
+  const float compass_dt_s = _since_compass_s;
+  _since_compass_s = 0.0f;
   if (!_initialised) {
     reset(compass_yaw_rad);
     ++_status.compass_accepted;
@@ -70,9 +78,9 @@ float HeadingFusion::step(float gyro_rate_rad_s, float compass_yaw_rad, bool com
   }
   const float innovation = wrap_angle_rad(compass_yaw_rad - _yaw_rad);
   if (fabsf(innovation) < _params.gate_rad) {
-    accept(innovation, dt_s);
+    accept(innovation, compass_dt_s);
   } else {
-    reject(innovation, dt_s);
+    reject(innovation, compass_dt_s);
   }
   return _yaw_rad;
 }

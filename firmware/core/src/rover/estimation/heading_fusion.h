@@ -101,6 +101,7 @@ class HeadingFusion {
   float _rate_rad_s{0.0f};
   bool _initialised{false};
   // Current run of rejected readings: its duration and innovation extent relative to its first one.
+  float _since_compass_s{0.0f};  // time since the previous usable compass reading
   float _run_s{0.0f};
   float _run_ref_rad{0.0f};
   float _run_min_rad{0.0f};
