@@ -20,7 +20,7 @@ install: venv
 	$(PY) -m pip install --quiet --no-build-isolation $(PIP_BUILD_FLAGS) -e ".[test]"
 
 demo: install
-	$(VENV)/bin/megarover model --left 80 --right 150 --plot out/model.png
+	$(VENV)/bin/megarover demo
 
 host-test:
 	cmake -S . -B $(HOST_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Debug > /dev/null
@@ -57,3 +57,18 @@ fuzz:
 
 clean:
 	rm -rf build out
+
+# Firmware for the two Arduino Mega 2560 boards (firmware/avr/Makefile: avr-gcc, Debian packages
+# gcc-avr avr-libc arduino-core-avr): build/avr/{sensor_board,motor_board}.{elf,hex}, then the
+# size report against the budgets (flash <= 126976 B, static RAM <= 4096 B per board; reported
+# here, enforced where firmware/avr/check_sizes.sh runs as a test).
+.PHONY: firmware upload
+firmware:
+	$(MAKE) -C firmware/avr -j $(JOBS) all
+	@firmware/avr/check_sizes.sh || echo "firmware: built, but over the size budget (see above)"
+
+# Flash one board with avrdude: make upload BOARD=sensor PORT=/dev/ttyACM0 (or BOARD=motor).
+BOARD ?=
+PORT ?= /dev/ttyACM0
+upload:
+	$(MAKE) -C firmware/avr upload BOARD=$(BOARD) PORT=$(PORT)

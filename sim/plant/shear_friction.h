@@ -36,10 +36,15 @@ class ShearFriction {
 
   /// Both sides, with v and yaw rate from the wheel speeds through Yu's kinematics (alpha).
   ContactForces evaluate(double omega_left_rad_s, double omega_right_rad_s) const;
+  /// Only the longitudinal forces of evaluate() (the same values), for the plant's inner loop [N].
+  void longitudinal(double omega_left_rad_s, double omega_right_rad_s, double* left_n, double* right_n) const;
 
   int nodes() const { return _nodes; }
 
  private:
+  /// Copies what the quadrature kernel (shear_friction.cpp) reads into its argument block.
+  template <typename Args>
+  void fill_args(Args* a) const;
   struct Patch {
     double y_lo_m, y_hi_m;
     std::array<double, kMaxNodes> y_m;   // nodes along the patch

@@ -84,12 +84,9 @@ void SkidSteerPlant::longitudinal_forces(const double omega[2], double force_n[2
     case FrictionModel::kTable:
       _table->longitudinal(omega[0], omega[1], &force_n[0], &force_n[1]);
       return;
-    case FrictionModel::kFull: {
-      const ContactForces f = _friction.evaluate(omega[0], omega[1]);
-      force_n[0] = f.left.longitudinal_n;
-      force_n[1] = f.right.longitudinal_n;
+    case FrictionModel::kFull:
+      _friction.longitudinal(omega[0], omega[1], &force_n[0], &force_n[1]);
       return;
-    }
   }
 }
 

@@ -17,6 +17,9 @@ from megarover import __version__
 COMMANDS: dict[str, str] = {
     "model": "megarover.cli.model",
     "gps": "megarover.cli.gps",
+    "run": "megarover.cli.run",
+    "demo": "megarover.cli.demo",
+    "schema": "megarover.cli.schema",
 }
 
 

@@ -10,5 +10,6 @@ from megarover._core import (
     link as link,
     log as log,
     sensing as sensing,
-    sim as sim
+    sim as sim,
+    sitl as sitl
 )
