@@ -377,3 +377,169 @@ TEST(SensorBoard, CompassSampleBetweenGyroSamplesIsFused) {
   EXPECT_GE(board.heading().status().compass_accepted, 40u);
   EXPECT_NEAR(rover::math::angle_diff_rad(board.heading().yaw_rad(), 1.0f), 0.0f, 0.02f);
 }
+
+// ------------------------------------------------------------------ gyro bias at start-up
+
+namespace {
+
+constexpr double kBias = 0.03;  // MPU6050 zero-rate offset of the synthetic gyro [rad/s]
+
+/// A robot standing still at `yaw` with a biased gyro (100 Hz) and, if `compass`, a valid compass at
+/// 15 Hz; ticks every 1 ms from t_ms = first_ms to last_ms inclusive. `each(t_ms, &in)` may add
+/// edges or a status frame before the tick. Returns the largest |heading - yaw| after check_from_ms.
+template <typename Each>
+double stand(SensorBoard* board, double yaw, bool compass, uint32_t first_ms, uint32_t last_ms,
+             uint32_t check_from_ms, Each each) {
+  SensorInputs in;
+  double worst = 0.0;
+  for (uint32_t t_ms = first_ms; t_ms <= last_ms; ++t_ms) {
+    in.clear();
+    if (t_ms % 10 == 0) {
+      in.gyro_z_raw = harness::gyro_raw(kBias, t_ms / 10);
+      in.gyro_fresh = true;
+    }
+    const uint32_t phase = t_ms % 200;  // 15 Hz: three samples every 200 ms
+    if (compass && (phase == 3 || phase == 70 || phase == 136)) {
+      harness::compass_raw(yaw, &in.mag_x_raw, &in.mag_y_raw, &in.mag_z_raw);
+      in.compass_fresh = true;
+    }
+    each(t_ms, &in);
+    board->tick(t_ms * 1000u, in);
+    if (t_ms >= check_from_ms) {
+      const double e = std::fabs(static_cast<double>(
+          rover::math::angle_diff_rad(board->heading().yaw_rad(), static_cast<float>(yaw))));
+      worst = std::fmax(worst, e);
+    }
+  }
+  return worst;
+}
+
+double deg(double rad) { return rad * 180.0 / M_PI; }
+
+}  // namespace
+
+TEST(SensorBoard, GyroBiasIsCalibratedAtRestAtBoot) {
+  // No compass (indoors, or not fitted): only the calibration can stop the heading drifting.
+  SensorBoard board;
+  EXPECT_EQ(board.gyro_calibration(), rover::app::GyroCalibration::kRunning);
+  stand(&board, 0.0, false, 1, 3000, 0, [](uint32_t, SensorInputs*) {});
+  ASSERT_EQ(board.gyro_calibration(), rover::app::GyroCalibration::kDone);
+  // 200 samples at 100 Hz: done after 2 s; the dither of the synthetic gyro averages to +0.5 LSB.
+  const double lsb = static_cast<double>(sensing::gyro_rad_s_per_lsb(sensing::GyroRange::k250Dps));
+  EXPECT_NEAR(board.gyro().bias_rad_s(), kBias + 0.5 * lsb, 1.0 * lsb);
+  EXPECT_FLOAT_EQ(board.heading().bias_rad_s(), 0.0f);  // the fusion sees a calibrated gyro
+  const float yaw_done = board.heading().yaw_rad();
+  EXPECT_LT(std::fabs(yaw_done), 0.07f);  // what drifted during the 2 s calibration (0.03 rad/s)
+  // From here on the heading holds: 10 s more at rest move it by less than 0.01 rad (0.3 rad before).
+  stand(&board, 0.0, false, 3001, 13000, 0, [](uint32_t, SensorInputs*) {});
+  EXPECT_NEAR(rover::math::angle_diff_rad(board.heading().yaw_rad(), yaw_done), 0.0f, 0.01f);
+  SensorInputs in;
+  in.gyro_z_raw = harness::gyro_raw(kBias, 7);
+  in.gyro_fresh = true;
+  EXPECT_NEAR(decode(board.tick(13020000u, in)).yaw_rate_rad_s, 0.0f, 0.002f);
+}
+
+TEST(SensorBoard, MovingBeforeCalibrationFallsBackToTheOnlineBias) {
+  // The wheels turn 0.5 s after boot: the calibration is abandoned (the gyro bias stays as
+  // configured) and the fusion learns the bias from the compass while the robot drives straight.
+  SensorBoard board;
+  harness::Plant plant;
+  harness::Rig rig;
+  plant.yaw_rad = 0.7;
+  SensorInputs in;
+  double worst_late = 0.0;
+  for (uint32_t t_ms = 1; t_ms <= 60000; ++t_ms) {
+    const double t = t_ms * 1e-3;
+    if (t_ms == 500) plant.v_left_m_s = plant.v_right_m_s = 0.3;
+    rig.fill(plant, t - 1e-3, 1e-3, &in);
+    in.direction_left = in.direction_right = t_ms >= 500 ? 1 : 0;
+    in.gyro_fresh = t_ms % 10 == 0;
+    in.gyro_z_raw = harness::gyro_raw(plant.yaw_rate_rad_s() + kBias, t_ms / 10);
+    const uint32_t phase = t_ms % 200;
+    in.compass_fresh = phase == 3 || phase == 70 || phase == 136;
+    board.tick(t_ms * 1000u, in);
+    if (t_ms < 500) {
+      EXPECT_EQ(board.gyro_calibration(), rover::app::GyroCalibration::kRunning) << t_ms;
+    }
+    if (t_ms > 30000) {
+      worst_late = std::fmax(worst_late, std::fabs(static_cast<double>(rover::math::angle_diff_rad(
+                                             board.heading().yaw_rad(), static_cast<float>(plant.yaw_rad)))));
+    }
+  }
+  EXPECT_EQ(board.gyro_calibration(), rover::app::GyroCalibration::kAbandoned);
+  EXPECT_FLOAT_EQ(board.gyro().bias_rad_s(), 0.0f);
+  EXPECT_NEAR(board.heading().bias_rad_s(), kBias, 0.003);
+  EXPECT_LT(deg(worst_late), 1.0);
+  EXPECT_TRUE(board.heading().initialised());
+}
+
+TEST(SensorBoard, GyroCalibrationNeedsTheMotorsStopped) {
+  // A status frame commanding a direction means the motor board drives: not at rest, even before
+  // the first encoder edge (a stalled or slipping start). Braked / released motors are at rest.
+  for (const rlink::MotorDirection d : {rlink::MotorDirection::kForward, rlink::MotorDirection::kBackward,
+                                        rlink::MotorDirection::kBrake, rlink::MotorDirection::kRelease}) {
+    SensorBoard board;
+    rlink::StatusFrame s;
+    s.dir_left = d;
+    s.dir_right = rlink::MotorDirection::kBrake;
+    const std::vector<uint8_t> bytes = harness::encode(s);
+    stand(&board, 0.0, true, 1, 2500, 0, [&](uint32_t t_ms, SensorInputs* in) {
+      if (t_ms == 300) {
+        in->status_bytes = bytes.data();
+        in->status_size = static_cast<uint8_t>(bytes.size());
+      }
+    });
+    const bool drives = d == rlink::MotorDirection::kForward || d == rlink::MotorDirection::kBackward;
+    EXPECT_EQ(board.gyro_calibration(),
+              drives ? rover::app::GyroCalibration::kAbandoned : rover::app::GyroCalibration::kDone)
+        << static_cast<int>(d);
+  }
+  // One encoder edge is enough to call the robot moving.
+  SensorBoard pushed;
+  stand(&pushed, 0.0, true, 1, 2500, 0, [](uint32_t t_ms, SensorInputs* in) {
+    if (t_ms == 1200) in->add_edge_left(t_ms * 1000u);
+  });
+  EXPECT_EQ(pushed.gyro_calibration(), rover::app::GyroCalibration::kAbandoned);
+  EXPECT_FLOAT_EQ(pushed.gyro().bias_rad_s(), 0.0f);
+}
+
+TEST(SensorBoard, GyroCalibrationIsOffForTheSeedHeadingAndWhenDisabled) {
+  rover::app::BoardConfig seed;
+  seed.heading = rover::app::Variant::kSeed;
+  SensorBoard board(seed);
+  stand(&board, 0.0, false, 1, 3000, 0, [](uint32_t, SensorInputs*) {});
+  EXPECT_EQ(board.gyro_calibration(), rover::app::GyroCalibration::kOff);
+  EXPECT_FLOAT_EQ(board.gyro().bias_rad_s(), 0.0f);
+  rover::app::SensorBoardParams p;
+  p.gyro_calibration.samples = 0;
+  SensorBoard off(rover::app::BoardConfig(), p);
+  EXPECT_EQ(off.gyro_calibration(), rover::app::GyroCalibration::kOff);
+  EXPECT_EQ(off.params().gyro_calibration.samples, 0u);
+}
+
+TEST(SensorBoard, FrozenGyroIsNotTakenForItsBias) {
+  SensorBoard board;
+  SensorInputs in;
+  in.gyro_fresh = true;
+  in.gyro_z_raw = 400;  // stuck: 400 LSB = 0.053 rad/s, repeated
+  for (uint32_t t = 10000; t <= 5000000; t += 10000) board.tick(t, in);
+  EXPECT_EQ(board.gyro_calibration(), rover::app::GyroCalibration::kRunning);
+  EXPECT_FLOAT_EQ(board.gyro().bias_rad_s(), 0.0f);
+}
+
+TEST(SensorBoard, HeadingHoldsTheCompassAtRestWithABiasedGyro) {
+  // Reported on an earlier build: standing still with the compass valid, the fused heading ran
+  // through 360 deg at the gyro bias rate (the compass samples were dropped and their gains cut by
+  // the gyro/compass rate ratio). 0.03 rad/s of bias, compass at 15 Hz, 60 s: it stays within a few
+  // degrees of the compass, with the boot calibration and without it (fusion's online bias only).
+  for (const uint16_t samples : {static_cast<uint16_t>(200), static_cast<uint16_t>(0)}) {
+    rover::app::SensorBoardParams p;
+    p.gyro_calibration.samples = samples;
+    SensorBoard board(rover::app::BoardConfig(), p);
+    const double worst = stand(&board, 1.0, true, 1, 60000, 10, [](uint32_t, SensorInputs*) {});
+    EXPECT_LT(deg(worst), samples > 0 ? 3.0 : 5.0) << samples;
+    const float final_rad = rover::math::angle_diff_rad(board.heading().yaw_rad(), 1.0f);
+    EXPECT_NEAR(final_rad, 0.0f, rover::math::deg_to_rad(0.5f)) << samples;
+    EXPECT_GT(board.heading().status().compass_accepted, 850u) << samples;  // ~900 in 60 s, all used
+  }
+}

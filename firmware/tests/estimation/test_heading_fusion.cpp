@@ -283,3 +283,22 @@ TEST(HeadingFusion, SparseCompassCorrectsAsFastAsADenseOne) {
   EXPECT_NEAR(sparse.bias_rad_s(), bias, 0.15f * bias);
   EXPECT_NEAR(angle_diff_rad(sparse.yaw_rad(), yaw), 0.0f, deg_to_rad(0.5f));
 }
+
+TEST(HeadingFusion, SetBiasReplacesTheEstimateWithinTheClamp) {
+  HeadingFusion f;
+  f.reset(0.0f);
+  f.set_bias_rad_s(0.03f);
+  EXPECT_FLOAT_EQ(f.bias_rad_s(), 0.03f);
+  // The gyro reading 0.03 rad/s at rest is then no turn at all.
+  for (int i = 0; i < 500; ++i) f.step(0.03f, 0.0f, false, kDt);
+  EXPECT_NEAR(f.yaw_rad(), 0.0f, 1e-5f);
+  EXPECT_FLOAT_EQ(f.rate_rad_s(), 0.0f);
+  f.set_bias_rad_s(1.0f);
+  EXPECT_FLOAT_EQ(f.bias_rad_s(), f.params().max_bias_rad_s);
+  f.set_bias_rad_s(-1.0f);
+  EXPECT_FLOAT_EQ(f.bias_rad_s(), -f.params().max_bias_rad_s);
+  f.set_bias_rad_s(std::nanf(""));
+  EXPECT_FLOAT_EQ(f.bias_rad_s(), -f.params().max_bias_rad_s);  // ignored
+  f.set_bias_rad_s(0.0f);
+  EXPECT_FLOAT_EQ(f.bias_rad_s(), 0.0f);
+}

@@ -21,6 +21,7 @@ using rover::guidance::LineState;
 using rover::guidance::LineTransition;
 using rover::guidance::LineVariant;
 using rover::guidance::kLineCondCrossFlag;
+using rover::guidance::kLineCondJunction;
 using rover::guidance::kLineCondPivotDone;
 using rover::guidance::kLineCondReverseDone;
 using rover::guidance::kLineCondTimeout;
@@ -75,22 +76,29 @@ TEST(LineFollowerTable, Row03CrossingIgnoresFurtherFullBars) {
 
 TEST(LineFollowerTable, Row04FullBarWhenAlignedIsACrossing) {
   expect_row(kD, LineState::kStraight, b(1, 1, 1), b(0, 1, 0), 0, 4, LineState::kCrossing);
+  // Not while a junction turn is unfinished (flag J): no row, the state is kept.
+  EXPECT_EQ(line_match(kD, LineState::kStraight, b(1, 1, 1), b(0, 1, 0), kLineCondJunction), kLineNoRow);
 }
 
 TEST(LineFollowerTable, Row05FullBarAfterLeftIsALeftJunction) {
   expect_row(kD, LineState::kSlightLeft, b(1, 1, 1), b(1, 1, 0), 0, 5, LineState::kReverseLeft);
   expect_row(kD, LineState::kSlightLeft, b(1, 1, 1), b(1, 0, 0), 0, 5, LineState::kReverseLeft);
+  // Flag J: re-finding the new leg after the pivot at an angle is not a second junction.
+  EXPECT_EQ(line_match(kD, LineState::kSlightLeft, b(1, 1, 1), b(1, 1, 0), kLineCondJunction), kLineNoRow);
+  EXPECT_EQ(line_match(kD, LineState::kSearchLeft, b(1, 1, 1), b(1, 0, 0), kLineCondJunction), kLineNoRow);
 }
 
 TEST(LineFollowerTable, Row06FullBarAfterRightIsARightJunction) {
   expect_row(kD, LineState::kSlightRight, b(1, 1, 1), b(0, 1, 1), 0, 6, LineState::kReverseRight);
   expect_row(kD, LineState::kSlightRight, b(1, 1, 1), b(0, 0, 1), 0, 6, LineState::kReverseRight);
+  EXPECT_EQ(line_match(kD, LineState::kSlightRight, b(1, 1, 1), b(0, 1, 1), kLineCondJunction), kLineNoRow);
 }
 
 TEST(LineFollowerTable, Row07FullBarOtherwiseTurnsToDefaultSide) {
   expect_row(kD, LineState::kStraight, b(1, 1, 1), b(1, 1, 1), 0, 7, LineState::kReverseRight);
   expect_row(kD, LineState::kFork, b(1, 1, 1), b(1, 0, 1), 0, 7, LineState::kReverseLeft, LineSide::kLeft);
   expect_row(kD, LineState::kStraight, b(1, 1, 1), 0, 0, 7, LineState::kReverseRight);  // nothing seen before
+  EXPECT_EQ(line_match(kD, LineState::kStraight, b(1, 1, 1), b(1, 1, 1), kLineCondJunction), kLineNoRow);
 }
 
 TEST(LineFollowerTable, Row08OuterPairIsAFork) {
@@ -374,6 +382,66 @@ TEST(LineFollower, JunctionAfterSlantPivotsTowardsTheLine) {
   EXPECT_EQ(c.state, LineState::kStraight);
 }
 
+TEST(LineFollower, LineRefoundAtAnAngleAfterAPivotIsNotANewJunction) {
+  // The SITL corner: the pivot ends beside the new leg, the search finds it with L at ~115 deg and
+  // the bar crosses it obliquely, (1,1,1) after (1,1,0). Before flag J that was junction #2 (of ~9).
+  LineFollower f;
+  f.step(in(b(1, 1, 0), 0.0f, 0.0f), 0);
+  LineCommand c = f.step(in(b(1, 1, 1), 0.0f, 0.01f), ms(20));
+  ASSERT_EQ(c.state, LineState::kReverseLeft);
+  EXPECT_TRUE(c.junction_flag);
+  c = f.step(in(0, 0.0f, 0.145f), ms(40));
+  ASSERT_EQ(c.state, LineState::kPivotLeft);
+  c = f.step(in(0, 1.6f, 0.145f), ms(700));
+  ASSERT_EQ(c.state, LineState::kSearchLeft);
+  c = f.step(in(b(1, 0, 0), 2.0f, 0.145f), ms(860));
+  EXPECT_EQ(c.state, LineState::kSlightLeft);
+  c = f.step(in(b(1, 1, 0), 2.1f, 0.15f), ms(880));
+  EXPECT_EQ(c.state, LineState::kSlightLeft);
+  c = f.step(in(b(1, 1, 1), 2.2f, 0.155f), ms(900));
+  EXPECT_EQ(c.state, LineState::kSlightLeft);  // kept: the bar is crossing the new leg
+  EXPECT_EQ(c.row, kLineNoRow);
+  EXPECT_TRUE(c.junction_flag);
+  c = f.step(in(b(0, 1, 1), 2.1f, 0.16f), ms(920));
+  EXPECT_EQ(c.state, LineState::kSlightRight);
+  EXPECT_TRUE(c.junction_flag);  // (0,1,1) is not centred yet
+  c = f.step(in(b(0, 1, 0), 1.8f, 0.17f), ms(940));
+  EXPECT_EQ(c.state, LineState::kStraight);
+  EXPECT_FALSE(c.junction_flag);  // centred on the new leg: the turn is over
+  // From here a (1,1,1) is a crossing (or junction) again.
+  c = f.step(in(b(1, 1, 1), 1.6f, 0.30f), ms(1300));
+  EXPECT_EQ(c.state, LineState::kCrossing);
+}
+
+TEST(LineFollower, JunctionFlagEndsWithTheRunAndOnReset) {
+  LineFollower f;
+  f.step(in(b(0, 0, 1), 0.0f, 0.0f), 0);
+  EXPECT_TRUE(f.step(in(b(1, 1, 1), 0.0f, 0.0f), ms(20)).junction_flag);
+  f.reset();
+  f.step(in(b(0, 0, 1), 0.0f, 0.0f), 0);
+  EXPECT_FALSE(f.step(in(b(0, 0, 1), 0.0f, 0.0f), ms(20)).junction_flag);
+  // A junction turn that ends lost clears the flag too (terminal states carry nothing over).
+  f.step(in(b(1, 1, 1), 0.0f, 0.0f), ms(40));
+  EXPECT_EQ(f.step(in(0, 0.0f, 0.135f), ms(60)).state, LineState::kPivotRight);
+  const LineCommand c = f.step(in(0, 0.0f, 0.135f), ms(3200));
+  EXPECT_EQ(c.state, LineState::kLost);
+  EXPECT_FALSE(c.junction_flag);
+}
+
+TEST(LineFollower, PivotCountsFromTheHeadingAtTheJunction) {
+  // The robot reached the junction at yaw 0 still turning left out of a slight turn; it is at
+  // 0.15 rad when realigned. The 90 deg are the new line's direction, yaw ~pi/2, not 0.15 + pi/2.
+  LineFollowerParams p;
+  p.pivot_early_rad = 0.0f;  // only the angle ends the pivot here
+  LineFollower f(p);
+  f.step(in(b(1, 1, 0), 0.0f, 0.0f), 0);
+  ASSERT_EQ(f.step(in(b(1, 1, 1), 0.0f, 0.0f), ms(20)).state, LineState::kReverseLeft);
+  f.step(in(0, 0.10f, 0.10f), ms(300));
+  ASSERT_EQ(f.step(in(0, 0.15f, 0.135f), ms(600)).state, LineState::kPivotLeft);
+  EXPECT_EQ(f.step(in(0, 1.50f, 0.135f), ms(1100)).state, LineState::kPivotLeft);
+  EXPECT_EQ(f.step(in(0, 1.58f, 0.135f), ms(1140)).state, LineState::kSearchLeft);  // >= pi/2 from 0
+}
+
 TEST(LineFollower, RealignEndsByTimeWithoutOdometry) {
   LineFollower f;
   f.step(in(b(0, 0, 1)), 0);
@@ -482,23 +550,45 @@ struct TrackRun {
   double time_s{0.0};
   std::set<LineState> visited;
   double max_off_line_s{0.0};
+  int junctions{0};  // entries into a realignment (reverse) state
 };
 
-TrackRun run_track(LineFollower* f, const Tape& tape, double x, double y, double yaw, double max_s) {
+// How the simulated robot departs from the ideal unicycle.
+struct TrackOptions {
+  // Lateral offset of the L and R sensors from M [m] (the SITL's IR bar has 0.03).
+  double lateral_m{0.04};
+  // At the start of each pivot (speed 0, yaw rate != 0, after anything else) the robot keeps rolling
+  // forward at lag_speed_m_s and turns at lag_rate_share of the command for pivot_lag_s, as the SITL
+  // rover did at the 90 deg corner (the inner tread did not reverse for 0.33 s: the centre rolled
+  // 7 cm on past the corner) [s], [m/s], [-].
+  double pivot_lag_s{0.0};
+  double lag_speed_m_s{0.22};
+  double lag_rate_share{0.3};
+};
+
+TrackRun run_track(LineFollower* f, const Tape& tape, double x, double y, double yaw, double max_s,
+                   const TrackOptions& opt = TrackOptions()) {
   TrackRun r;
   double v = 0.0, w = 0.0, odo = 0.0, unwrapped = yaw;
   double off = 0.0;
+  double lag_left_s = 0.0;
+  bool was_pivot = false;
+  LineState last = LineState::kStraight;
   const double dt = 0.02;
   for (int k = 0; k * dt < max_s; ++k) {
     const double c = std::cos(yaw), s = std::sin(yaw);
     auto seen = [&](double lat) { return tape.covers(x + 0.11 * c - lat * s, y + 0.11 * s + lat * c); };
-    const uint8_t bits = static_cast<uint8_t>((seen(0.04) ? 4 : 0) | (seen(0.0) ? 2 : 0) | (seen(-0.04) ? 1 : 0));
+    const uint8_t bits = static_cast<uint8_t>((seen(opt.lateral_m) ? 4 : 0) | (seen(0.0) ? 2 : 0) |
+                                              (seen(-opt.lateral_m) ? 1 : 0));
     LineInputs i;
     i.line_bits = bits;
     i.yaw_rad = static_cast<float>(std::atan2(std::sin(unwrapped), std::cos(unwrapped)));
     i.odometer_m = static_cast<float>(odo);
     const LineCommand cmd = f->step(i, static_cast<uint32_t>(k) * 20000u);
     r.visited.insert(cmd.state);
+    const bool reverse = cmd.state == LineState::kReverseLeft || cmd.state == LineState::kReverseRight;
+    if (reverse && last != LineState::kReverseLeft && last != LineState::kReverseRight) ++r.junctions;
+    last = cmd.state;
     off = bits == 0 ? off + dt : 0.0;
     r.max_off_line_s = std::fmax(r.max_off_line_s, off);
     if (cmd.state == LineState::kEnd || cmd.state == LineState::kLost) {
@@ -506,7 +596,15 @@ TrackRun run_track(LineFollower* f, const Tape& tape, double x, double y, double
       r.time_s = k * dt;
       break;
     }
-    const double vc = cmd.stop ? 0.0 : double(cmd.speed_m_s), wc = cmd.stop ? 0.0 : double(cmd.yaw_rate_rad_s);
+    double vc = cmd.stop ? 0.0 : double(cmd.speed_m_s), wc = cmd.stop ? 0.0 : double(cmd.yaw_rate_rad_s);
+    const bool pivot = !cmd.stop && vc == 0.0 && wc != 0.0;
+    if (pivot && !was_pivot) lag_left_s = opt.pivot_lag_s;
+    was_pivot = pivot;
+    if (pivot && lag_left_s > 0.0) {
+      vc = opt.lag_speed_m_s;
+      wc *= opt.lag_rate_share;
+      lag_left_s -= dt;
+    }
     for (int sub = 0; sub < 4; ++sub) {
       const double h = dt / 4.0;
       v += (vc - v) / 0.1 * h;
@@ -551,6 +649,38 @@ TEST(LineFollowerTrack, NinetyDegreeCornerRight) {
   EXPECT_NEAR(r.x, 1.0, 0.06);
   EXPECT_LT(r.y, -0.75);
   EXPECT_NEAR(r.yaw, -kPiD / 2.0, 0.4);
+}
+
+TEST(LineFollowerTrack, CornerTakenOnceWhenThePivotDrifts) {
+  // The SITL's line-corner-90 (seed 1): the pivot started with the centre rolling on past the
+  // corner, so the 90 deg pivot ended with the new leg beside the bar; the search found it at
+  // ~115 deg and the bar, crossing the tape at 45 deg, read (1,1,1) after (1,1,0): a new "junction"
+  // every time (reverse -> pivot -> search ~9 times, 35 s). It must be one junction, then follow.
+  // The second leg's tape starts a little beyond the first's centreline (an overlapping corner; in
+  // the SITL the comparators' ambient offsets did the same): the outer sensor on the new leg's side
+  // sees it first, (1,1,0), then the other one, (1,1,1) after (1,x,0): a junction, as in the SITL.
+  for (double sign : {1.0, -1.0}) {
+    for (double lateral : {0.03, 0.04}) {
+      for (double lag : {0.0, 0.2, 0.33, 0.45}) {
+        Tape t;
+        t.add(0.0, 0.0, 1.0, 0.0);
+        t.add(1.0, -sign * (lateral - 0.022), 1.0, sign * 1.0);
+        LineFollower f;
+        TrackOptions opt;
+        opt.lateral_m = lateral;
+        opt.pivot_lag_s = lag;
+        const TrackRun r = run_track(&f, t, -0.05, 0.0, 0.0, 30.0, opt);
+        const std::string what = "side " + std::to_string(sign) + " lateral " + std::to_string(lateral) +
+                                 " lag " + std::to_string(lag);
+        EXPECT_EQ(r.final_state, LineState::kEnd) << what;
+        EXPECT_EQ(r.junctions, 1) << what;
+        EXPECT_NEAR(r.x, 1.0, 0.06) << what;
+        EXPECT_GT(sign * r.y, 0.75) << what;
+        EXPECT_NEAR(r.yaw, sign * kPiD / 2.0, 0.4) << what;
+        EXPECT_LT(r.time_s, 10.0) << what;  // 2 m at 0.35 m/s is 5.7 s; one corner manoeuvre ~3 s
+      }
+    }
+  }
 }
 
 TEST(LineFollowerTrack, XCrossingGoesStraightOver) {

@@ -78,9 +78,15 @@ SensorBoard::SensorBoard(const BoardConfig& config, const SensorBoardParams& par
       _alpha(params.alpha),
       _track_m(params.track_m),
       _sonar_params(params.sonar),
+      _gyro_bias_rad_s(params.gyro.bias_rad_s),
+      _gyro_cal_params(params.gyro_calibration),
       _enc_left(with_variant(params.encoder, config.speed)),
       _enc_right(with_variant(params.encoder, config.speed)),
       _gyro(params.gyro),
+      _gyro_cal(params.gyro, params.gyro_calibration),
+      _gyro_cal_state(params.gyro_calibration.samples > 0 && config.heading == Variant::kDefault
+                          ? GyroCalibration::kRunning
+                          : GyroCalibration::kOff),
       _compass(params.compass),
       _fusion(fusion_params(config.heading)),
       _line(params.line),
@@ -90,6 +96,8 @@ SensorBoardParams SensorBoard::params() const {
   SensorBoardParams p;
   p.encoder = _enc_left.params();
   p.gyro = _gyro.params();
+  p.gyro.bias_rad_s = _gyro_bias_rad_s;  // the configured offset; a new board calibrates for itself
+  p.gyro_calibration = _gyro_cal_params;
   p.compass = _compass.params();
   p.sonar = _sonar_params;
   p.line = _line.params();
@@ -118,6 +126,28 @@ void SensorBoard::configure(const BoardConfig& config) {
     if (had) _fusion.reset(yaw);  // keep the heading: the variant changes the filter, not the world
   }
   _config = config;
+  if (_config.heading != Variant::kDefault && _gyro_cal_state == GyroCalibration::kRunning) {
+    _gyro_cal_state = GyroCalibration::kOff;
+  }
+  apply_gyro_bias();
+}
+
+void SensorBoard::apply_gyro_bias() {
+  const bool calibrated = _gyro_cal_state == GyroCalibration::kDone && _config.heading == Variant::kDefault;
+  _gyro.set_bias_rad_s(calibrated ? _gyro_cal.bias_rad_s() : _gyro_bias_rad_s);
+}
+
+void SensorBoard::calibrate_gyro(int16_t raw_z) {
+  // A stuck MPU6050 repeats one sample: that is not its offset, start the average again.
+  if (_gyro.frozen()) {
+    _gyro_cal.restart();
+    return;
+  }
+  if (!_gyro_cal.add(raw_z)) return;
+  _gyro_cal_state = GyroCalibration::kDone;
+  apply_gyro_bias();
+  // The offset is now subtracted upstream; what the fusion learned of it meanwhile would count twice.
+  _fusion.set_bias_rad_s(0.0f);
 }
 
 sensing::SonarReading SensorBoard::sonar(sensing::SonarId id) const {
@@ -157,6 +187,11 @@ const SensorOutputs& SensorBoard::tick(uint32_t now_us, const SensorInputs& in) 
   const uint8_t nr = in.edges_right_count < SensorInputs::kMaxEdges ? in.edges_right_count : SensorInputs::kMaxEdges;
   for (uint8_t i = 0; i < nl; ++i) _enc_left.add_edge(in.edges_left_us[i]);
   for (uint8_t i = 0; i < nr; ++i) _enc_right.add_edge(in.edges_right_us[i]);
+  // The boot calibration needs the robot still: a wheel edge, or the motor board driving a side
+  // (forward/backward in its status frame or the HAL's override), ends it for good.
+  if (_gyro_cal_state == GyroCalibration::kRunning && (nl > 0 || nr > 0 || dl != 0 || dr != 0)) {
+    _gyro_cal_state = GyroCalibration::kAbandoned;
+  }
 
   read_heading(now_us, in);
   read_sonars(now_us, in);
@@ -202,6 +237,7 @@ void SensorBoard::read_heading(uint32_t now_us, const SensorInputs& in) {
     _gyro.update(in.gyro_z_raw);
     _have_gyro = true;
     _gyro_us = now_us;
+    if (_gyro_cal_state == GyroCalibration::kRunning) calibrate_gyro(in.gyro_z_raw);
   }
   if (in.compass_fresh) {
     _compass.update(in.mag_x_raw, in.mag_y_raw, in.mag_z_raw);

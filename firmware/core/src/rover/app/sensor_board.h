@@ -8,6 +8,9 @@
 // log_period_us, which sonar to fire next (one at a time, in turn), and the decoded status.
 // The board converts to SI with rover::sensing, fuses the heading (rover::estimation::HeadingFusion),
 // encodes with rover::link and formats with rover::log. It reads no clock and no pin.
+// At boot, while the robot stands still (no encoder edge, neither motor driven), it averages the gyro
+// for its zero-rate offset (rover::sensing::GyroBiasCalibrator) and subtracts it from then on; if the
+// robot moves first, the heading fusion's online bias estimate (compass-driven) does that job alone.
 #include <stddef.h>
 #include <stdint.h>
 
@@ -28,11 +31,23 @@
 namespace rover {
 namespace app {
 
+/// State of the boot-time gyro bias calibration.
+enum class GyroCalibration : uint8_t {
+  kRunning = 0,    ///< at rest since boot: averaging gyro samples
+  kDone = 1,       ///< offset measured; subtracted from the gyro while the heading variant is kDefault
+  kAbandoned = 2,  ///< the robot moved first: the fusion's online bias estimate is all there is
+  kOff = 3,        ///< disabled (gyro_calibration.samples = 0) or the seed heading variant (no calibration)
+};
+
 /// Robot constants and timing of the sensor board (module parameters included, for construction).
 struct SensorBoardParams {
   /// Both wheels' encoders; the variant is taken from BoardConfig::speed.
   sensing::EncoderSpeedParams encoder{};
+  /// Gyro scale and orientation; bias_rad_s is the configured offset, replaced by the boot calibration.
   sensing::GyroParams gyro{};
+  /// Boot-time at-rest calibration of the gyro offset (200 samples = 2 s of the 100 Hz MPU6050);
+  /// samples = 0 disables it. Only with the kDefault heading: the seed never calibrated.
+  sensing::GyroBiasCalibratorParams gyro_calibration{};
   sensing::CompassParams compass{};
   sensing::SonarParams sonar{};
   sensing::LineSensorsParams line{};
@@ -127,7 +142,8 @@ struct SensorOutputs {
 
 /// RAM budget of one SensorBoard on the ATmega2560 (which also holds the SD card's 512-byte block
 /// buffer): sensor_board.cpp static_asserts it when compiled by avr-g++. Measured (avr-g++ 5.4 -Os):
-/// 1381 bytes, of which SensorOutputs 373 (the 273-byte log row), NmeaParser 358, encoders 2 x 122 [bytes].
+/// 1424 bytes, of which SensorOutputs 373 (the 273-byte log row), NmeaParser 358, encoders 2 x 122, the
+/// boot gyro calibration 38 [bytes].
 constexpr size_t kSensorBoardRamBudget = 1536;
 
 /// The sensor board: SI conversion, heading fusion, frames, log, sonar schedule.
@@ -153,6 +169,9 @@ class SensorBoard {
   const sensing::EncoderSpeed& encoder_left() const { return _enc_left; }
   const sensing::EncoderSpeed& encoder_right() const { return _enc_right; }
   const sensing::Gyro& gyro() const { return _gyro; }
+  /// Boot-time gyro bias calibration: its state and the calibrator (count, restarts, bias).
+  GyroCalibration gyro_calibration() const { return _gyro_cal_state; }
+  const sensing::GyroBiasCalibrator& gyro_calibrator() const { return _gyro_cal; }
   const sensing::Compass& compass() const { return _compass; }
   const estimation::HeadingFusion& heading() const { return _fusion; }
   const sensing::LineSensors& line() const { return _line; }
@@ -169,6 +188,8 @@ class SensorBoard {
  private:
   void read_status(const SensorInputs& in);
   void read_heading(uint32_t now_us, const SensorInputs& in);
+  void calibrate_gyro(int16_t raw_z);
+  void apply_gyro_bias();
   void read_sonars(uint32_t now_us, const SensorInputs& in);
   void schedule_sonar(uint32_t now_us);
   void read_gps(uint32_t now_us, const SensorInputs& in);
@@ -189,10 +210,14 @@ class SensorBoard {
   float _alpha;
   float _track_m;
   sensing::SonarParams _sonar_params;
+  float _gyro_bias_rad_s;  // configured offset (params.gyro.bias_rad_s), used until calibrated
+  sensing::GyroBiasCalibratorParams _gyro_cal_params;
 
   sensing::EncoderSpeed _enc_left;
   sensing::EncoderSpeed _enc_right;
   sensing::Gyro _gyro;
+  sensing::GyroBiasCalibrator _gyro_cal;
+  GyroCalibration _gyro_cal_state;
   sensing::Compass _compass;
   estimation::HeadingFusion _fusion;
   sensing::LineSensors _line;

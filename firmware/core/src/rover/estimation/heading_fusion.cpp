@@ -40,6 +40,11 @@ void HeadingFusion::reset(float yaw_rad) {
   clear_run();
 }
 
+void HeadingFusion::set_bias_rad_s(float bias_rad_s) {
+  if (!util::is_finite(bias_rad_s)) return;
+  _bias_rad_s = util::clamp(bias_rad_s, -_params.max_bias_rad_s, _params.max_bias_rad_s);
+}
+
 void HeadingFusion::clear_run() {
   _in_run = false;
   _run_s = 0.0f;

@@ -78,6 +78,9 @@ class HeadingFusion {
   void reset(float yaw_rad);
   /// Forget everything: wait again for the first valid compass reading (if init_from_compass).
   void clear();
+  /// Replace the bias estimate [rad/s], clamped to +-max_bias_rad_s (non-finite: ignored); e.g. 0
+  /// once an at-rest calibration has been subtracted from the gyro upstream.
+  void set_bias_rad_s(float bias_rad_s);
 
   /// Fused heading, CCW from East, in (-pi, pi] [rad].
   float yaw_rad() const { return _yaw_rad; }

@@ -37,14 +37,16 @@ const LineTransition kDefaultTable[] = {
     {kTracking | kSearching, kXRight, kOuter, 0, kAny, 0, 0, LineState::kSlightRight, false},
     // 3: still on the crossing: (1,1,1) is ignored until it ends.
     {bit(LineState::kCrossing), kAll3, kAll3, 0, kAny, 0, 0, LineState::kCrossing, false},
+    // 4-7 need flag J clear: until the robot is centred on the line after a junction turn, (1,1,1)
+    // is the bar crossing the new line at an angle, not another junction (no row: state kept).
     // 4: (1,1,1) after (0,1,0): a crossing ahead, keep straight, flag X.
-    {kTracking | kSearching, kAll3, kAll3, kLineMiddle, kAll3, 0, 0, LineState::kCrossing, false},
+    {kTracking | kSearching, kAll3, kAll3, kLineMiddle, kAll3, 0, kLineCondJunction, LineState::kCrossing, false},
     // 5: (1,1,1) after (1,x,0): junction, turn left.
-    {kTracking | kSearching, kAll3, kAll3, kXLeft, kOuter, 0, 0, LineState::kReverseLeft, false},
+    {kTracking | kSearching, kAll3, kAll3, kXLeft, kOuter, 0, kLineCondJunction, LineState::kReverseLeft, false},
     // 6: (1,1,1) after (0,x,1): junction, turn right.
-    {kTracking | kSearching, kAll3, kAll3, kXRight, kOuter, 0, 0, LineState::kReverseRight, false},
+    {kTracking | kSearching, kAll3, kAll3, kXRight, kOuter, 0, kLineCondJunction, LineState::kReverseRight, false},
     // 7: (1,1,1) after anything else ((1,1,1), (1,0,1), nothing): junction, default side.
-    {kTracking | kSearching, kAll3, kAll3, 0, kAny, 0, 0, LineState::kReverseLeft, true},
+    {kTracking | kSearching, kAll3, kAll3, 0, kAny, 0, kLineCondJunction, LineState::kReverseLeft, true},
     // 8: (1,0,1): fork or wide line.
     {kTracking | kSearching, kOuter, kAll3, 0, kAny, 0, 0, LineState::kFork, false},
     // 9: (0,0,0) after (1,x,0): hard left until found.
@@ -120,6 +122,10 @@ float elapsed_s(uint32_t now_us, uint32_t since_us) { return static_cast<float>(
 bool is_reverse(LineState s) { return s == LineState::kReverseLeft || s == LineState::kReverseRight; }
 bool is_pivot(LineState s) { return s == LineState::kPivotLeft || s == LineState::kPivotRight; }
 bool is_search(LineState s) { return s == LineState::kSearchLeft || s == LineState::kSearchRight; }
+bool is_tracking(LineState s) {
+  return s == LineState::kStraight || s == LineState::kSlightLeft || s == LineState::kSlightRight ||
+         s == LineState::kCrossing || s == LineState::kFork;
+}
 bool turns_left(LineState s) {
   return s == LineState::kPivotLeft || s == LineState::kSearchLeft || s == LineState::kReverseLeft;
 }
@@ -192,6 +198,7 @@ void LineFollower::reset() {
   _prev_bits = 0;
   _last_bits = 0;
   _cross_flag = false;
+  _junction_flag = false;
   _started = false;
   _state_since_us = 0;
   _lost_since_us = 0;
@@ -206,6 +213,7 @@ uint8_t LineFollower::conditions(uint8_t bits, uint32_t now_us, float odometer_m
   const LineFollowerParams& P = _params;
   uint8_t c = 0;
   if (_cross_flag) c |= kLineCondCrossFlag;
+  if (_junction_flag) c |= kLineCondJunction;
   const float in_state_s = elapsed_s(now_us, _state_since_us);
   if (is_reverse(_state)) {
     const float error = odometer_m - (_junction_odometer_m + P.junction_advance_m);
@@ -233,12 +241,15 @@ void LineFollower::enter(LineState next, uint32_t now_us) {
   const bool was_turning = is_pivot(_state) || is_search(_state);
   const bool still_turning_same_way =
       was_turning && (is_pivot(next) || is_search(next)) && turns_left(next) == turns_left(_state);
+  // The yaw change while realigning (braking out of a slight turn, creeping) belongs to the turn:
+  // the pivot's 90 deg count from the heading the robot reached the junction with.
+  const bool junction_pivot = is_reverse(_state) && is_pivot(next);
   if (next == LineState::kCrossing && _state != LineState::kCrossing) _cross_flag = true;
-  const bool tracking = next == LineState::kStraight || next == LineState::kSlightLeft ||
-                        next == LineState::kSlightRight || next == LineState::kCrossing || next == LineState::kFork;
-  if (!tracking && !is_reverse(next)) _cross_flag = false;  // the T manoeuvre has consumed it
+  if (!is_tracking(next) && !is_reverse(next)) _cross_flag = false;  // the T manoeuvre has consumed it
+  if (is_reverse(next)) _junction_flag = true;
+  if (next == LineState::kEnd || next == LineState::kLost) _junction_flag = false;
   // A pivot that finds nothing hands over to a search the same way: the 360 deg bound counts both.
-  if (!still_turning_same_way) _turned_rad = 0.0f;
+  if (!still_turning_same_way && !junction_pivot) _turned_rad = 0.0f;
   _state = next;
   _state_since_us = now_us;
 }
@@ -248,6 +259,7 @@ LineCommand LineFollower::command() const {
   LineCommand c;
   c.state = _state;
   c.cross_flag = _cross_flag;
+  c.junction_flag = _junction_flag;
   switch (_state) {
     case LineState::kStraight:
     case LineState::kCrossing:
@@ -312,6 +324,8 @@ LineCommand LineFollower::step(const LineInputs& in, uint32_t now_us) {
   }
   // Seeing the line again after a crossing means it went on: the crossing was an X, not a T.
   if (bits != 0 && bits != kAll3 && _state != LineState::kCrossing && !is_reverse(_state)) _cross_flag = false;
+  // Centred on the line again after a junction turn: the turn is over, (1,1,1) means a junction again.
+  if (bits == kLineMiddle && is_tracking(_state)) _junction_flag = false;
   if (bits != 0) _prev_bits = bits;  // P is not updated while nothing is seen
   _last_bits = bits;
 

@@ -9,7 +9,12 @@
 // kDefault: every row of MODEL.md 14, including (1,0,1), 90 deg corners (via the search rows), T and X
 //   crossings, end of line and a search timeout. At a junction the pivot centre is first brought onto
 //   the crossing line (the IR bar is ahead of it; backing up over the braking overshoot is the MODEL's
-//   "reverse d_back"), then the robot pivots 90 deg while ignoring (1,1,1).
+//   "reverse d_back"), then the robot pivots 90 deg (counted from its heading at the junction) while
+//   ignoring (1,1,1). Flag J ("turn not finished") then keeps (1,1,1) from being a new junction or
+//   crossing until the robot is centred on the line again, (0,1,0): a pivot that ends beside the new
+//   line (the centre rolled on past the corner) re-finds it at an angle, and a bar crossing a 5 cm
+//   line more than ~16 deg off square reads (1,1,1) (SITL line-corner-90: reverse -> pivot ->
+//   search nine times over).
 // kSeed: Table 6 with the IV.B improvement (rule 3a only after (0,1,0)), as the seed ran it: its rows
 //   apply in every state, so (1,1,1) after (1,1,1) re-triggers "go backward" (SEED_ERRATA #34), the only
 //   turn at a junction is to the right, (1,0,1) has no row, and the search never times out.
@@ -50,6 +55,7 @@ constexpr uint8_t kLineCondCrossFlag = 1;    ///< flag X: a crossing was entered
 constexpr uint8_t kLineCondReverseDone = 2;  ///< the pivot centre is on the junction
 constexpr uint8_t kLineCondPivotDone = 4;    ///< the 90 deg pivot is complete
 constexpr uint8_t kLineCondTimeout = 8;      ///< search > t_lost or > 360 deg; manoeuvre too long
+constexpr uint8_t kLineCondJunction = 16;    ///< flag J: a junction turn started, not yet centred on the line
 
 /// One row: it matches when the state is in `from_mask`, (now & now_mask) == now_value,
 /// (P & prev_mask) == prev_value and (conditions & cond_mask) == cond_value.
@@ -143,6 +149,8 @@ struct LineCommand {
   uint8_t row{kLineNoRow};
   /// Flag X (crossing entered while aligned).
   bool cross_flag{false};
+  /// Flag J (a junction turn started and the robot has not been centred on the line since).
+  bool junction_flag{false};
 };
 
 /// Stateful follower around the pure table.
@@ -171,11 +179,12 @@ class LineFollower {
   uint8_t _prev_bits{0};
   uint8_t _last_bits{0};
   bool _cross_flag{false};
+  bool _junction_flag{false};
   bool _started{false};
   uint32_t _state_since_us{0};
   uint32_t _lost_since_us{0};
   float _last_yaw_rad{0.0f};
-  float _turned_rad{0.0f};        // signed yaw change since the state was entered
+  float _turned_rad{0.0f};        // signed yaw change since the state (or the junction turn) began
   float _junction_odometer_m{0.0f};  // odometer when the junction was detected
   float _last_odometer_m{0.0f};
   float _realign_sign{1.0f};       // direction of the realignment creep this tick
