@@ -43,7 +43,7 @@ namespace {
 #define ROVER_SENSOR_BOARD_PARAMS(X, T)                                                                      \
   X(T, encoder) X(T, gyro) X(T, compass) X(T, sonar) X(T, line) X(T, nmea) X(T, frame_period_us)             \
   X(T, log_period_us) X(T, sonar_period_us) X(T, sonar_stale_us) X(T, gyro_timeout_us) X(T, compass_timeout_us) \
-  X(T, alpha) X(T, track_m)
+  X(T, alpha) X(T, track_m) X(T, gyro_calibration)
 #define ROVER_MOTOR_BOARD_PARAMS(X, T)                                                                       \
   X(T, failsafe_timeout_us) X(T, resume_frames) X(T, nominal_period_us) X(T, max_frame_gap_ms)               \
   X(T, max_odometry_speed_m_s) X(T, odometry_every_frames) X(T, encoder) X(T, sonars) X(T, gps_uere_m)       \
@@ -94,6 +94,11 @@ void set3(T (&a)[sensing::kSonarCount], const std::array<T, sensing::kSonarCount
 
 void bind_config(nb::module_& s) {
   nb::enum_<Variant>(s, "Variant").value("seed", Variant::kSeed).value("default", Variant::kDefault);
+  nb::enum_<GyroCalibration>(s, "GyroCalibration")
+      .value("running", GyroCalibration::kRunning)
+      .value("done", GyroCalibration::kDone)
+      .value("abandoned", GyroCalibration::kAbandoned)
+      .value("off", GyroCalibration::kOff);
   nb::enum_<TargetKind>(s, "TargetKind").value("relative", TargetKind::kRelative).value("gps", TargetKind::kGps);
   nb::enum_<Environment>(s, "Environment")
       .value("indoor", Environment::kIndoor)
@@ -236,6 +241,7 @@ void bind_sensor_board(nb::module_& s) {
       .def("gyro", &SensorBoard::gyro, nb::rv_policy::copy)
       .def("compass", &SensorBoard::compass, nb::rv_policy::copy)
       .def("heading", &SensorBoard::heading, nb::rv_policy::copy)
+      .def("gyro_calibration", &SensorBoard::gyro_calibration)
       .def("line", &SensorBoard::line, nb::rv_policy::copy)
       .def("gps", &SensorBoard::gps, nb::rv_policy::copy)
       .def("sonar", &SensorBoard::sonar, nb::arg("id"))

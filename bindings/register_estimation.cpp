@@ -132,6 +132,7 @@ void bind_heading_fusion(nb::module_& s) {
       .def("clear", &HeadingFusion::clear)
       .def("yaw_rad", &HeadingFusion::yaw_rad)
       .def("bias_rad_s", &HeadingFusion::bias_rad_s)
+      .def("set_bias_rad_s", &HeadingFusion::set_bias_rad_s, nb::arg("bias_rad_s"))
       .def("rate_rad_s", &HeadingFusion::rate_rad_s)
       .def("initialised", &HeadingFusion::initialised)
       .def("status", &HeadingFusion::status, nb::rv_policy::copy)

@@ -49,7 +49,8 @@ Vec2 to_vec(const XY& t) { return Vec2(std::get<0>(t), std::get<1>(t)); }
   X(T, pivot_early_rad) X(T, lost_timeout_s) X(T, search_max_angle_rad) X(T, maneuver_timeout_s)              \
   X(T, default_side) X(T, fork_preference)
 #define ROVER_LINE_INPUTS(X, T) X(T, line_bits) X(T, yaw_rad) X(T, odometer_m)
-#define ROVER_LINE_COMMAND(X, T) X(T, speed_m_s) X(T, yaw_rate_rad_s) X(T, stop) X(T, state) X(T, row) X(T, cross_flag)
+#define ROVER_LINE_COMMAND(X, T) \
+  X(T, speed_m_s) X(T, yaw_rate_rad_s) X(T, stop) X(T, state) X(T, row) X(T, cross_flag) X(T, junction_flag)
 #define ROVER_LINE_TRANSITION(X, T)                                                                          \
   X(T, from_mask) X(T, now_value) X(T, now_mask) X(T, prev_value) X(T, prev_mask) X(T, cond_value)            \
   X(T, cond_mask) X(T, next) X(T, default_side)
@@ -179,6 +180,7 @@ void bind_line_follower(nb::module_& g) {
   g.attr("LINE_COND_REVERSE_DONE") = kLineCondReverseDone;
   g.attr("LINE_COND_PIVOT_DONE") = kLineCondPivotDone;
   g.attr("LINE_COND_TIMEOUT") = kLineCondTimeout;
+  g.attr("LINE_COND_JUNCTION") = kLineCondJunction;
   g.attr("LINE_NO_ROW") = kLineNoRow;
 
   nb::enum_<LineVariant>(g, "LineVariant").value("seed", LineVariant::kSeed).value("default", LineVariant::kDefault);

@@ -371,3 +371,10 @@ def test_motor_board_module_overrides_and_snapshots():
     assert board.last_control().wheels.speed_m_s == pytest.approx(0.2, abs=1e-4)
     assert A.guidance_state_name(L.Mode.line, board.guidance_state()) == "straight"
     assert board.cascade().params().allocation.alpha == pytest.approx(1.9)
+
+
+def test_gyro_calibration_state_is_bound_and_starts_running():
+    board = A.SensorBoard()
+    assert board.gyro_calibration() == A.GyroCalibration.running
+    params = A.SensorBoardParams()
+    assert params.gyro_calibration.samples > 0

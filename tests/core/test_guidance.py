@@ -162,3 +162,8 @@ def test_line_follower_lost_without_line():
     p = g.line_follower_params(g.LineVariant.seed)
     assert p.variant == g.LineVariant.seed and p.default_side == g.LineSide.right
     assert "LineFollowerParams(variant=LineVariant.seed" in repr(p)
+
+
+def test_junction_flag_is_bound():
+    assert g.LINE_COND_JUNCTION == 16
+    assert g.LineCommand().junction_flag is False

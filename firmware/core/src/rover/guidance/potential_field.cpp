@@ -277,12 +277,17 @@ Vec2 PotentialField::unseen_repulsion(const Vec2& p, float yaw_rad) const {
   // The nearest remembered point on each side outside the sonar cones repels like an echo would.
   float best[2] = {FLT_MAX, FLT_MAX};
   Vec2 q[2];
+  // Bearings by rotating into the body frame once, not atan2 per point: on the AVR each atan2f or
+  // sinf costs about 0.2 ms and the memory holds 32 points (this loop dominated the control step).
+  // Inside the field |bearing| <= pi/4, i.e. ahead and |left| <= forward (tan(pi/4) = 1).
+  static_assert(kSonarHalfFieldRad > 0.7853f && kSonarHalfFieldRad < 0.7854f, "the test below assumes pi/4");
+  const float c = cosf(yaw_rad), sn = sinf(yaw_rad);
   for (uint8_t i = 0; i < kMemorySize; ++i) {
     if (!_memory[i].used) continue;
     const Vec2 v = _memory[i].position_m - p;
-    const float bearing = math::angle_diff_rad(v.angle_rad(), yaw_rad);
-    if (util::abs_of(bearing) <= kSonarHalfFieldRad) continue;
-    const uint8_t s = bearing > 0.0f ? 0 : 1;
+    const float ahead = v.x * c + v.y * sn, left = v.y * c - v.x * sn;
+    if (ahead > 0.0f && util::abs_of(left) <= ahead) continue;
+    const uint8_t s = left > 0.0f ? 0 : 1;
     const float dd = v.norm_sq();
     if (dd < best[s]) {
       best[s] = dd;
