@@ -16,6 +16,15 @@ class Variant(enum.Enum):
 
     default = 1
 
+class GyroCalibration(enum.Enum):
+    running = 0
+
+    done = 1
+
+    abandoned = 2
+
+    off = 3
+
 class TargetKind(enum.Enum):
     relative = 0
 
@@ -272,6 +281,12 @@ class SensorBoardParams:
     @track_m.setter
     def track_m(self, arg: float, /) -> None: ...
 
+    @property
+    def gyro_calibration(self) -> megarover._core.sensing.GyroBiasCalibratorParams: ...
+
+    @gyro_calibration.setter
+    def gyro_calibration(self, arg: megarover._core.sensing.GyroBiasCalibratorParams, /) -> None: ...
+
     def __repr__(self) -> str: ...
 
 class SensorInputs:
@@ -456,6 +471,8 @@ class SensorBoard:
     def compass(self) -> megarover._core.sensing.Compass: ...
 
     def heading(self) -> megarover._core.estimation.HeadingFusion: ...
+
+    def gyro_calibration(self) -> GyroCalibration: ...
 
     def line(self) -> megarover._core.sensing.LineSensors: ...
 

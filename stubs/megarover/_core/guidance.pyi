@@ -362,6 +362,8 @@ LINE_COND_PIVOT_DONE: int = 4
 
 LINE_COND_TIMEOUT: int = 8
 
+LINE_COND_JUNCTION: int = 16
+
 LINE_NO_ROW: int = 255
 
 class LineVariant(enum.Enum):
@@ -601,6 +603,12 @@ class LineCommand:
 
     @cross_flag.setter
     def cross_flag(self, arg: bool, /) -> None: ...
+
+    @property
+    def junction_flag(self) -> bool: ...
+
+    @junction_flag.setter
+    def junction_flag(self, arg: bool, /) -> None: ...
 
     def __repr__(self) -> str: ...
 
