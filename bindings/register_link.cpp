@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Bindings of firmware/core link (board-to-board frames, CRC-8, sequence monitor, UART COBS
+// Bindings of firmware/core link (board-to-board frames, CRC-16, sequence monitor, UART COBS
 // framing) as megarover._core.link. Translation only: Python tools decode and encode frames with
 // this codec, never with struct.pack. Enum values drop the C++ `k` and are snake_case
 // (kBadCrc -> bad_crc); constants are UPPER_CASE (kSensorFrameSize -> SENSOR_FRAME_SIZE); byte
@@ -22,7 +22,7 @@
 #include "rover/link/frames.h"
 #include "rover/link/link_monitor.h"
 #include "rover/link/uart_framer.h"
-#include "rover/util/crc8.h"
+#include "rover/util/crc16.h"
 
 namespace nb = nanobind;
 using megarover_bindings::Repr;
@@ -85,7 +85,7 @@ std::tuple<DecodeStatus, std::optional<Frame>> decode_frame(const nb::bytes& dat
 }  // namespace
 
 void register_link(nb::module_& m) {
-  auto s = m.def_submodule("link", "Board-to-board frames: encode/decode, version, sequence, CRC-8, UART framing");
+  auto s = m.def_submodule("link", "Board-to-board frames: encode/decode, version, sequence, CRC-16, UART framing");
 
   s.attr("PROTOCOL_VERSION") = kProtocolVersion;
   s.attr("I2C_ADDRESS") = kI2cAddress;
@@ -96,6 +96,7 @@ void register_link(nb::module_& m) {
   s.attr("GPS_FRAME_SIZE") = kGpsFrameSize;
   s.attr("STATUS_FRAME_SIZE") = kStatusFrameSize;
   s.attr("MAX_FRAME_SIZE") = kMaxFrameSize;
+  s.attr("MAX_FRAME_SIZE_HD5") = kMaxFrameSizeHd5;
   s.attr("DECODE_STATUS_COUNT") = kDecodeStatusCount;
   s.attr("UART_MAX_ENCODED_SIZE") = kUartMaxEncodedSize;
   s.attr("UART_MAX_PACKET_SIZE") = kUartMaxPacketSize;
@@ -136,11 +137,11 @@ void register_link(nb::module_& m) {
   s.def("decode_status_name", &decode_status_name, nb::arg("status"), "Short name: 'ok', 'bad_crc', ...");
   s.def("frame_size", &frame_size, nb::arg("type"), "Encoded size of a frame type byte [bytes]; 0 if unknown.");
   s.def("encode_sensor_frame", &encode_frame<SensorFrame, encode_sensor_frame>, nb::arg("frame"),
-        "SensorFrame -> its 30 wire bytes.");
+        "SensorFrame -> its 31 wire bytes.");
   s.def("encode_gps_frame", &encode_frame<GpsFrame, encode_gps_frame>, nb::arg("frame"),
-        "GpsFrame -> its 21 wire bytes.");
+        "GpsFrame -> its 22 wire bytes.");
   s.def("encode_status_frame", &encode_frame<StatusFrame, encode_status_frame>, nb::arg("frame"),
-        "StatusFrame -> its 28 wire bytes.");
+        "StatusFrame -> its 29 wire bytes.");
   s.def("decode_sensor_frame", &decode_frame<SensorFrame, decode_sensor_frame>, nb::arg("data"),
         "bytes -> (DecodeStatus, SensorFrame or None).");
   s.def("decode_gps_frame", &decode_frame<GpsFrame, decode_gps_frame>, nb::arg("data"),
@@ -162,8 +163,9 @@ void register_link(nb::module_& m) {
   s.def("tick_delta", &tick_delta, nb::arg("now"), nb::arg("before"),
         "Signed edges between two 16-bit ticks_* samples, across the wrap.");
   s.def(
-      "crc8", [](const nb::bytes& data) { return rover::util::crc8(bytes_ptr(data), data.size()); },
-      nb::arg("data"), "CRC-8/SAE-J1850 (poly 0x1D, init 0xFF, xorout 0xFF) of the bytes.");
+      "crc16", [](const nb::bytes& data) { return rover::util::crc16(bytes_ptr(data), data.size()); },
+      nb::arg("data"),
+      "Frame CRC-16 (poly 0xC107, init 0xFFFF, no reflection, xorout 0) of the bytes; sent high byte first.");
 
   ROVER_BIND_STRUCT(s, LinkCounters, ROVER_LINK_COUNTERS, ROVER_DEF_RO).def("rejected", &LinkCounters::rejected);
   nb::class_<LinkMonitor>(s, "LinkMonitor", "Receiver-side counts: accepted, lost (sequence gaps), rejects by reason.")

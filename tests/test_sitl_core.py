@@ -167,8 +167,8 @@ def test_corruption_is_rejected_and_causes_no_collision():
     assert r["frames_corrupted"] > 500
     assert r["frames_rejected"] > 400 and r["frames_rejected_by_reason"]["bad_crc"] > 400
     assert r["collisions"] == 0 and not r["collided"]
-    # CRC-8 passes ~1/256 of multi-byte errors: rare, counted, never silent.
-    assert r["corrupted_accepted"] * 100 <= r["frames_corrupted"]
+    # The CRC-16 passes ~7e-6 of these multi-byte corruptions (~0.01 expected here; CRC-8 ~1/450).
+    assert r["corrupted_accepted"] == 0
 
 
 def test_progress_callback_and_stepper_give_the_same_run():

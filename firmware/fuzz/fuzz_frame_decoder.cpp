@@ -8,8 +8,8 @@
 //     decodes survives re-framing unchanged;
 //  3. as a log row: a row that parses re-formats, and that text parses and formats to itself;
 //  4. as field values (structure-aware, so it needs no seed corpus): a frame built from them
-//     encodes, decodes to the same bytes, and every 1- and 2-bit corruption of it is rejected
-//     (CRC-8 HD = 3 at these lengths); a log record built from them formats within
+//     encodes, decodes to the same bytes, and every corruption of 1 to 4 bits of it is rejected
+//     (CRC-16 HD = 5 up to 32-byte frames, crc16.h); a log record built from them formats within
 //     kMaxRowChars, parses, and formats to the same text.
 #include <stddef.h>
 #include <stdint.h>
@@ -129,7 +129,7 @@ float any_float(rover::util::ByteReader* r) { return r->f32(); }
 
 template <typename Frame>
 void check_built_frame(const Frame& f, size_t (*encode)(const Frame&, uint8_t*, size_t),
-                       DecodeStatus (*decode)(const uint8_t*, size_t, Frame*), uint16_t flip_a, uint16_t flip_b) {
+                       DecodeStatus (*decode)(const uint8_t*, size_t, Frame*), const uint16_t* flips) {
   uint8_t buf[kMaxFrameSize];
   const size_t n = encode(f, buf, sizeof buf);
   FUZZ_CHECK(n > 0);
@@ -137,22 +137,26 @@ void check_built_frame(const Frame& f, size_t (*encode)(const Frame&, uint8_t*, 
   FUZZ_CHECK(decode(buf, n, &d) == DecodeStatus::kOk);
   uint8_t again[kMaxFrameSize];
   FUZZ_CHECK(encode(d, again, sizeof again) == n && memcmp(again, buf, n) == 0);
+  // Flip up to four bits one after another (a repeated position flips back); after each, the
+  // frame differs from the valid one in 0..4 bits and must be rejected unless it is unchanged.
   const size_t bits = n * 8;
-  const size_t a = flip_a % bits;
-  const size_t b = flip_b % bits;
-  buf[a / 8] = static_cast<uint8_t>(buf[a / 8] ^ (1u << (a % 8)));
-  FUZZ_CHECK(decode(buf, n, &d) == DecodeStatus::kBadCrc);
-  if (b != a) {
-    buf[b / 8] = static_cast<uint8_t>(buf[b / 8] ^ (1u << (b % 8)));
-    FUZZ_CHECK(decode(buf, n, &d) != DecodeStatus::kOk);
+  for (int k = 0; k < 4; ++k) {
+    const size_t pos = flips[k] % bits;
+    buf[pos / 8] = static_cast<uint8_t>(buf[pos / 8] ^ (1u << (pos % 8)));
+    int weight = 0;
+    for (size_t i = 0; i < n; ++i) weight += __builtin_popcount(static_cast<unsigned>(buf[i] ^ again[i]));
+    const DecodeStatus st = decode(buf, n, &d);
+    if (weight == 0) FUZZ_CHECK(st == DecodeStatus::kOk);
+    if (weight == 1) FUZZ_CHECK(st == DecodeStatus::kBadCrc);
+    if (weight > 1) FUZZ_CHECK(st != DecodeStatus::kOk);
   }
 }
 
 void check_structured(const uint8_t* data, size_t size) {
   if (size < 1) return;
   rover::util::ByteReader r(data + 1, size - 1);
-  const uint16_t flip_a = r.u16();
-  const uint16_t flip_b = r.u16();
+  uint16_t flips[4];
+  for (uint16_t& f : flips) f = r.u16();
   switch (data[0] % 4) {
     case 0: {
       SensorFrame f;
@@ -175,7 +179,7 @@ void check_structured(const uint8_t* data, size_t size) {
       f.sonar_left_status = static_cast<SonarStatus>(r.u8() % 5);
       f.sonar_middle_status = static_cast<SonarStatus>(r.u8() % 5);
       f.sonar_right_status = static_cast<SonarStatus>(r.u8() % 5);
-      check_built_frame(f, encode_sensor_frame, decode_sensor_frame, flip_a, flip_b);
+      check_built_frame(f, encode_sensor_frame, decode_sensor_frame, flips);
       break;
     }
     case 1: {
@@ -188,7 +192,7 @@ void check_structured(const uint8_t* data, size_t size) {
       f.satellites = r.u8();
       f.hdop = any_float(&r);
       f.age_ms = r.u16();
-      check_built_frame(f, encode_gps_frame, decode_gps_frame, flip_a, flip_b);
+      check_built_frame(f, encode_gps_frame, decode_gps_frame, flips);
       break;
     }
     case 2: {
@@ -212,7 +216,7 @@ void check_structured(const uint8_t* data, size_t size) {
       f.guidance_state = r.u8();
       f.target_x_m = any_float(&r);
       f.target_y_m = any_float(&r);
-      check_built_frame(f, encode_status_frame, decode_status_frame, flip_a, flip_b);
+      check_built_frame(f, encode_status_frame, decode_status_frame, flips);
       break;
     }
     default: {

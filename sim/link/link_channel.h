@@ -28,7 +28,7 @@ struct LinkWindow {
 
 /// Transport and fault parameters, shared by both directions (each has its own random stream).
 struct LinkParams {
-  /// Time from the sender's tick to the frame being available to the receiver [us]: one 30-byte
+  /// Time from the sender's tick to the frame being available to the receiver [us]: one 31-byte
   /// I2C transfer at 400 kHz plus the slave's receive ISR.
   std::uint32_t latency_us{500};
   /// Probability that a frame is lost whole (NACK, bus lock-up recovered by a timeout) [-].

@@ -48,7 +48,8 @@ struct SimCounters {
   /// Status frames the sensor board rejected.
   std::uint64_t status_rejected{0};
   /// Corrupted frames a board accepted anyway (its checks could not tell): the frames the robot
-  /// did act on although they were damaged. CRC-8 passes about 1 in 256 multi-byte errors.
+  /// did act on although they were damaged. The CRC-16 passes ~7e-6 of the simulator's
+  /// multi-byte corruptions (CRC-8 passed ~2e-3); see docs/protocol.md.
   std::uint64_t corrupted_accepted{0};
   /// Control steps the motor board ran; sensor board log rows.
   std::uint64_t control_steps{0};

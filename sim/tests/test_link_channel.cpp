@@ -132,12 +132,13 @@ TEST(LinkChannel, CorruptionChangesBytesAndNeverFixesTheCrc) {
       ++accepted_corrupted;
     }
   }
-  // P(frame corrupted) = 1 - 0.95^30 = 0.785.
-  EXPECT_NEAR(static_cast<double>(corrupted) / n, 1.0 - std::pow(0.95, 30.0), 0.03);
+  // P(frame corrupted) = 1 - 0.95^31 = 0.796 (31-byte SensorFrame).
+  EXPECT_NEAR(static_cast<double>(corrupted) / n, 1.0 - std::pow(0.95, static_cast<double>(a.size())), 0.03);
   EXPECT_EQ(static_cast<std::uint64_t>(corrupted), ch.stats().corrupted);
-  // Most corrupted frames fail the checks; CRC-8 lets through about 1/256 of multi-byte errors.
-  EXPECT_GT(rejected, corrupted * 95 / 100);
-  EXPECT_LT(accepted_corrupted, corrupted / 50);
+  // Every corrupted frame fails the checks: the CRC-16 passes ~7e-6 of these patterns (CRC-8 let
+  // ~1/450 through), so ~0.03 are expected among the ~4000 here.
+  EXPECT_EQ(rejected, corrupted);
+  EXPECT_EQ(accepted_corrupted, 0);
 }
 
 TEST(LinkChannel, CorruptionWindowLimitsTheFaultInTime) {

@@ -194,7 +194,7 @@ TEST(Sitl, CorruptionFivePercentIsRejectedWithoutCollision) {
   c.world.boxes.push_back(Box{2.0, 0.0, 0.3, 0.4, 0.0});
   c.link.byte_error_rate = 0.05;
   const SimResult r = rover::sim::run(c);
-  // 1 - 0.95^30 = 78 % of the frames arrive damaged; the boards' checks must throw them out.
+  // 1 - 0.95^31 = 80 % of the frames arrive damaged; the boards' checks must throw them out.
   EXPECT_GT(r.counters.frames_corrupted, 500u);
   EXPECT_GT(r.counters.frames_rejected, 400u);
   EXPECT_GT(r.counters.rejected_bad_crc, 400u);
@@ -204,10 +204,10 @@ TEST(Sitl, CorruptionFivePercentIsRejectedWithoutCollision) {
   EXPECT_TRUE(r.reached);
   // The failsafe trips whenever 100 ms pass without an intact frame, and releases again.
   EXPECT_GT(r.counters.failsafe_events, 5u);
-  // CRC-8 (HD 3 up to 31 bytes) catches every 1- and 2-bit error and any error burst within one
-  // byte, but passes ~1/256 of the other patterns; the stepper counts damaged frames a board
-  // accepted. Expected ~1 in 500 corrupted frames here; the bound catches a codec that stops checking.
-  EXPECT_LE(r.counters.corrupted_accepted * 100u, r.counters.frames_corrupted);
+  // The stepper counts damaged frames a board accepted. The CRC-16 (HD 5 up to 32 bytes) catches
+  // every error of up to 4 bits and every burst up to 16 bits, and passes ~7e-6 of the remaining
+  // multi-byte patterns: ~0.01 expected in this run (CRC-8 passed ~1 in 500 corrupted frames).
+  EXPECT_EQ(r.counters.corrupted_accepted, 0u);
 }
 
 TEST(Sitl, WithoutCorruptionNothingIsRejected) {

@@ -1,4 +1,4 @@
-"""megarover._core.link: the bound board-to-board codec (frames, CRC-8, sequence monitor, UART
+"""megarover._core.link: the bound board-to-board codec (frames, CRC-16, sequence monitor, UART
 COBS framing). Python tools use exactly this codec; these tests drive it from Python."""
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from megarover import _core
 L = _core.link
 
 # The C++ golden frame of firmware/tests/link/test_frame_codec.cpp (SensorFrameGoldenBytes).
-GOLDEN_SENSOR = bytes.fromhex("01114204030201d2040cfe2c01feff6400004000c0fa00a00f000018354f")
+GOLDEN_SENSOR = bytes.fromhex("02114204030201d2040cfe2c01feff6400004000c0fa00a00f00001835" "9ec6")
 
 
 def sample_sensor() -> L.SensorFrame:
@@ -77,22 +77,41 @@ ENCODERS = {
 
 
 def resign(frame: bytes) -> bytes:
-    """Replace the trailing CRC so an altered frame reaches the later checks."""
-    return frame[:-1] + bytes([L.crc8(frame[:-1])])
+    """Replace the trailing CRC (2 bytes, high first) so an altered frame reaches the later checks."""
+    return frame[:-2] + L.crc16(frame[:-2]).to_bytes(2, "big")
+
+
+def reference_crc16(data: bytes) -> int:
+    """Bitwise MSB-first CRC, the definition the table-driven C++ must match."""
+    reg = 0xFFFF
+    for byte in data:
+        reg ^= byte << 8
+        for _ in range(8):
+            reg = ((reg << 1) ^ 0xC107) & 0xFFFF if reg & 0x8000 else (reg << 1) & 0xFFFF
+    return reg
 
 
 def test_constants_fit_one_wire_transfer():
-    assert L.PROTOCOL_VERSION == 1
+    assert L.PROTOCOL_VERSION == 2
     assert L.I2C_ADDRESS == 0x08
-    assert (L.SENSOR_FRAME_SIZE, L.GPS_FRAME_SIZE, L.STATUS_FRAME_SIZE) == (30, 21, 28)
-    assert L.MAX_FRAME_SIZE <= L.WIRE_BUFFER_SIZE == 32
-    assert L.frame_size(L.FrameType.sensor.value) == 30
+    assert (L.HEADER_SIZE, L.CRC_SIZE) == (3, 2)
+    assert (L.SENSOR_FRAME_SIZE, L.GPS_FRAME_SIZE, L.STATUS_FRAME_SIZE) == (31, 22, 29)
+    assert L.MAX_FRAME_SIZE <= L.MAX_FRAME_SIZE_HD5 <= L.WIRE_BUFFER_SIZE == 32
+    assert L.frame_size(L.FrameType.sensor.value) == 31
     assert L.frame_size(0x13) == 0
+    assert L.UART_MAX_ENCODED_SIZE == 1 + 32 + 1
 
 
-def test_crc8_catalogue_check_value():
-    assert L.crc8(b"123456789") == 0x4B
-    assert L.crc8(b"") == 0x00
+def test_crc16_check_value_and_reference():
+    assert L.crc16(b"123456789") == 0x8CB7
+    assert L.crc16(b"") == 0xFFFF
+    rng = random.Random(5)
+    for n in range(40):
+        data = bytes(rng.randrange(256) for _ in range(n))
+        assert L.crc16(data) == reference_crc16(data)
+    # The frame's last two bytes are the CRC of the rest, high byte first.
+    frame = L.encode_status_frame(sample_status())
+    assert frame[-2:] == reference_crc16(frame[:-2]).to_bytes(2, "big")
 
 
 def test_sensor_frame_golden_bytes_match_the_cpp_test():
@@ -167,15 +186,47 @@ def test_every_single_bit_flip_is_rejected(kind):
 
 
 @pytest.mark.parametrize("kind", sorted(ENCODERS))
+def test_every_double_bit_flip_is_rejected(kind):
+    encode, _decode, sample = ENCODERS[kind]
+    good = encode(sample())
+    nbits = len(good) * 8
+    for i in range(nbits):
+        for j in range(i + 1, nbits):
+            bad = bytearray(good)
+            bad[i // 8] ^= 1 << (i % 8)
+            bad[j // 8] ^= 1 << (j % 8)
+            assert L.check_frame(bytes(bad))[0] != L.DecodeStatus.ok, f"bits {i}, {j}"
+
+
+def test_random_multi_byte_corruption_is_rejected():
+    # The simulator's fault model (5 % of the bytes XORed with random non-zero masks); the C++ test
+    # runs 10^6 of these with a bound, this checks the bound binding sees the same decoder.
+    rng = random.Random(11)
+    kinds = [ENCODERS[k] for k in sorted(ENCODERS)]
+    accepted = 0
+    for trial in range(20000):
+        encode, decode, sample = kinds[trial % 3]
+        good = encode(sample())
+        bad = bytearray(good)
+        while bad == good:
+            for k in range(len(bad)):
+                if rng.random() < 0.05:
+                    bad[k] ^= rng.randrange(1, 256)
+        accepted += decode(bytes(bad))[0] == L.DecodeStatus.ok
+    assert accepted == 0  # ~0.13 expected for the CRC-16, ~40 for the CRC-8 it replaced
+
+
+@pytest.mark.parametrize("kind", sorted(ENCODERS))
 def test_wrong_version_type_and_length(kind):
     encode, decode, sample = ENCODERS[kind]
     good = encode(sample())
-    assert decode(resign(bytes([2]) + good[1:]))[0] == L.DecodeStatus.bad_version
+    assert decode(resign(bytes([1]) + good[1:]))[0] == L.DecodeStatus.bad_version  # the CRC-8 layout
+    assert decode(resign(bytes([3]) + good[1:]))[0] == L.DecodeStatus.bad_version
     assert decode(resign(good[:1] + bytes([0x13]) + good[2:]))[0] == L.DecodeStatus.bad_type
-    assert decode(resign(good[:-1] + b"\x00\x00"))[0] == L.DecodeStatus.bad_length
-    assert decode(resign(good[:-2] + b"\x00"))[0] == L.DecodeStatus.bad_length
+    assert decode(resign(good + b"\x00"))[0] == L.DecodeStatus.bad_length
+    assert decode(resign(good[:-1]))[0] == L.DecodeStatus.bad_length
     assert decode(b"")[0] == L.DecodeStatus.bad_length
-    assert decode(good[:3])[0] == L.DecodeStatus.bad_length
+    assert decode(good[:4])[0] == L.DecodeStatus.bad_length
     others = [k for k in ENCODERS if k != kind]
     for other in others:
         assert ENCODERS[other][1](good)[0] == L.DecodeStatus.bad_type
@@ -190,7 +241,8 @@ def test_check_frame_dispatches():
         encode, _, sample = ENCODERS[kind]
         frame = encode(sample())
         assert L.check_frame(frame) == (L.DecodeStatus.ok, expected, frame[2])
-    assert L.check_frame(b"\xff" * 30) == (L.DecodeStatus.bad_crc, None, None)
+    assert L.check_frame(b"\xff" * 31) == (L.DecodeStatus.bad_crc, None, None)
+    assert L.check_frame(b"\x00" * 31) == (L.DecodeStatus.bad_crc, None, None)
 
 
 def test_reserved_bits_are_rejected():

@@ -149,7 +149,8 @@ def test_corrupted_link_frames_are_rejected():
         == s["frames_corrupted"]
     )
     assert s["rejected_by_reason"]["bad_crc"] > 0
-    assert s["corrupted_frames_accepted"] <= max(1, s["frames_corrupted"] // 100)
+    # CRC-16: ~1.4e-6 of corrupted frames pass at 1 % byte errors, ~5e-4 expected in this run.
+    assert s["corrupted_frames_accepted"] == 0
 
 
 def test_same_seed_same_run_bit_for_bit_other_seed_differs():

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "rover/util/byte_codec.h"
+#include "rover/util/crc16.h"
 #include "rover/util/crc8.h"
 
 using namespace rover::link;
@@ -96,9 +98,13 @@ std::vector<uint8_t> encode(const StatusFrame& f) {
   return b;
 }
 
-// Recompute the trailing CRC so that a deliberately altered frame reaches the later checks.
+// Recompute the trailing CRC (high byte first) so that a deliberately altered frame reaches the
+// later checks.
 void resign(std::vector<uint8_t>* b) {
-  b->back() = rover::util::crc8(b->data(), b->size() - 1);
+  const size_t n = b->size() - kCrcSize;
+  const uint16_t crc = rover::util::crc16(b->data(), n);
+  (*b)[n] = static_cast<uint8_t>(crc >> 8);
+  (*b)[n + 1] = static_cast<uint8_t>(crc & 0xFFu);
 }
 
 // Any of the three decoders by frame type.
@@ -133,7 +139,7 @@ TEST(FrameCodec, SizesFitOneWireTransfer) {
 TEST(FrameCodec, SensorFrameGoldenBytes) {
   // Pins docs/protocol.md byte by byte; a layout change must change this test and the version.
   const std::vector<uint8_t> expected = {
-      0x01, 0x11, 0x42,        // version, type, seq
+      0x02, 0x11, 0x42,        // version, type, seq
       0x04, 0x03, 0x02, 0x01,  // t_ms
       0xD2, 0x04,              // v_left 1234 mm/s
       0x0C, 0xFE,              // v_right -500 mm/s
@@ -146,7 +152,7 @@ TEST(FrameCodec, SensorFrameGoldenBytes) {
       0xA0, 0x0F,              // sonar middle 4000 mm
       0x00, 0x00,              // sonar right 0 mm
       0x18, 0x35,              // status word 0x3518
-      0x4F};                   // CRC-8/SAE-J1850
+      0x9E, 0xC6};             // CRC-16 (0xC107, init 0xFFFF) 0x9EC6, high byte first
   EXPECT_EQ(encode(sample_sensor()), expected);
 }
 
@@ -416,7 +422,7 @@ TEST(FrameCodec, RejectsEverySingleBitFlip) {
 }
 
 TEST(FrameCodec, RejectsEveryDoubleBitFlip) {
-  // HD = 3 at these lengths (crc8.h): no pair of flipped bits gets through either.
+  // HD = 5 at these lengths (crc16.h): no pair of flipped bits gets through either.
   for (const auto& [type, good] : all_samples()) {
     const size_t nbits = good.size() * 8;
     for (size_t i = 0; i < nbits; ++i) {
@@ -428,6 +434,82 @@ TEST(FrameCodec, RejectsEveryDoubleBitFlip) {
       }
     }
   }
+}
+
+TEST(FrameCodec, RejectsEveryTripleBitFlipOfTheLongestFrame) {
+  // 2.5 million patterns in the 31-byte SensorFrame; the HD = 5 proof for 4-bit errors is in
+  // test_crc16.cpp (syndromes), this runs the real decoder.
+  const auto good = encode(sample_sensor());
+  const size_t nbits = good.size() * 8;
+  for (size_t i = 0; i < nbits; ++i) {
+    for (size_t j = i + 1; j < nbits; ++j) {
+      auto b = good;
+      b[i / 8] ^= static_cast<uint8_t>(1u << (i % 8));
+      b[j / 8] ^= static_cast<uint8_t>(1u << (j % 8));
+      for (size_t k = j + 1; k < nbits; ++k) {
+        b[k / 8] ^= static_cast<uint8_t>(1u << (k % 8));
+        ASSERT_NE(check_frame(b.data(), b.size(), nullptr, nullptr), DecodeStatus::kOk)
+            << "bits " << i << ", " << j << ", " << k;
+        b[k / 8] ^= static_cast<uint8_t>(1u << (k % 8));
+      }
+    }
+  }
+}
+
+TEST(FrameCodec, RejectsEverySingleByteError) {
+  // Any damage confined to one byte is a burst of at most 8 bits (and two adjacent bytes one of at
+  // most 16): always detected.
+  for (const auto& [type, good] : all_samples()) {
+    for (size_t byte = 0; byte < good.size(); ++byte) {
+      for (unsigned mask = 1; mask < 256; ++mask) {
+        auto b = good;
+        b[byte] ^= static_cast<uint8_t>(mask);
+        ASSERT_EQ(decode_as(type, b), DecodeStatus::kBadCrc) << "byte " << byte << " mask " << mask;
+      }
+    }
+  }
+}
+
+TEST(FrameCodec, RandomMultiByteCorruptionIsAlmostNeverAccepted) {
+  // The simulator's link fault (sim/link/link_channel.cpp): each byte is hit with probability p and
+  // XORed with a uniform non-zero mask; a frame that came through unchanged is drawn again. 10^6
+  // corrupted frames of random content, a third of each type. No 16-bit check can reject every
+  // such pattern: the exact undetected fraction of the CRC alone (docs/protocol.md, from the dual
+  // code's byte-weight distribution) is 6.9e-6 of corrupted SensorFrames at p = 5 %, 4.6e-6 of
+  // GpsFrames, 6.5e-6 of StatusFrames, so ~6 CRC passes are expected here (fewer past the version,
+  // type and value checks); CRC-8 would pass ~2000. The bound is ~4 sigma above the expectation
+  // and fails for any check much weaker than 16 bits.
+  std::mt19937_64 rng(20240605);
+  std::uniform_int_distribution<int> mask(1, 255);
+  std::bernoulli_distribution hit(0.05);
+  const std::vector<std::pair<FrameType, std::vector<uint8_t>>> kinds = all_samples();
+  constexpr int kTrials = 1000000;
+  int crc_passed = 0;
+  int accepted = 0;
+  uint64_t bytes_hit = 0;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const auto& [type, sample] = kinds[static_cast<size_t>(trial % 3)];
+    auto good = sample;
+    for (size_t i = kHeaderSize; i + kCrcSize < good.size(); ++i) good[i] = static_cast<uint8_t>(rng());
+    resign(&good);  // random content, including undefined enum codes: only the CRC matters here
+    auto bad = good;
+    bool changed = false;
+    while (!changed) {
+      for (auto& byte : bad) {
+        if (!hit(rng)) continue;
+        byte ^= static_cast<uint8_t>(mask(rng));
+        changed = true;
+        ++bytes_hit;
+      }
+    }
+    const size_t n = bad.size() - kCrcSize;
+    crc_passed += rover::util::crc16(bad.data(), n) == ((bad[n] << 8) | bad[n + 1]) ? 1 : 0;
+    accepted += decode_as(type, bad) == DecodeStatus::kOk ? 1 : 0;
+  }
+  std::printf("[          ] of %d corrupted frames (%.2f damaged bytes each): CRC passed %d, accepted %d\n",
+              kTrials, static_cast<double>(bytes_hit) / kTrials, crc_passed, accepted);
+  EXPECT_LE(crc_passed, 16);
+  EXPECT_LE(accepted, crc_passed);
 }
 
 TEST(FrameCodec, RejectsWrongVersion) {
@@ -474,7 +556,7 @@ TEST(FrameCodec, RejectsWrongLength) {
     }
   }
   SensorFrame f;
-  EXPECT_EQ(decode_sensor_frame(nullptr, 30, &f), DecodeStatus::kBadLength);
+  EXPECT_EQ(decode_sensor_frame(nullptr, kSensorFrameSize, &f), DecodeStatus::kBadLength);
 }
 
 TEST(FrameCodec, RejectsReservedBitsAndUndefinedEnums) {

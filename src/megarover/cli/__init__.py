@@ -17,6 +17,7 @@ from megarover import __version__
 COMMANDS: dict[str, str] = {
     "model": "megarover.cli.model",
     "gps": "megarover.cli.gps",
+    "firmware": "megarover.cli.firmware",
     "run": "megarover.cli.run",
     "demo": "megarover.cli.demo",
     "schema": "megarover.cli.schema",

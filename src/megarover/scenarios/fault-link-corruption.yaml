@@ -1,5 +1,5 @@
 # The default course on a noisy bus: 1 byte in 100 corrupted in both directions for the whole run.
-# Every damaged frame must be rejected by the boards' decoders (CRC-8, length, version, values).
+# Every damaged frame must be rejected by the boards' decoders (CRC-16, length, version, values).
 name: fault-link-corruption
 description: Default course with 1 % of the link bytes corrupted, whole run.
 mode: target
@@ -13,7 +13,7 @@ world:
 faults:
   - {link_corruption: {byte_error_rate: 0.01}}
 expect:
-  # CRC-8 lets about 1 in 256 damaged frames through; the value checks catch more
+  # The CRC-16 passes ~1.4e-6 of frames damaged at this rate (docs/protocol.md): none may get through
   outcome: reached
   min: {rejected_frames: 20}
-  max: {collisions: 0, corrupted_frames_accepted: 3}
+  max: {collisions: 0, corrupted_frames_accepted: 0}

@@ -1,11 +1,11 @@
 """
-Board-to-board frames: encode/decode, version, sequence, CRC-8, UART framing
+Board-to-board frames: encode/decode, version, sequence, CRC-16, UART framing
 """
 
 import enum
 
 
-PROTOCOL_VERSION: int = 1
+PROTOCOL_VERSION: int = 2
 
 I2C_ADDRESS: int = 8
 
@@ -13,19 +13,21 @@ WIRE_BUFFER_SIZE: int = 32
 
 HEADER_SIZE: int = 3
 
-CRC_SIZE: int = 1
+CRC_SIZE: int = 2
 
-SENSOR_FRAME_SIZE: int = 30
+SENSOR_FRAME_SIZE: int = 31
 
-GPS_FRAME_SIZE: int = 21
+GPS_FRAME_SIZE: int = 22
 
-STATUS_FRAME_SIZE: int = 28
+STATUS_FRAME_SIZE: int = 29
 
-MAX_FRAME_SIZE: int = 30
+MAX_FRAME_SIZE: int = 31
+
+MAX_FRAME_SIZE_HD5: int = 32
 
 DECODE_STATUS_COUNT: int = 6
 
-UART_MAX_ENCODED_SIZE: int = 33
+UART_MAX_ENCODED_SIZE: int = 34
 
 UART_MAX_PACKET_SIZE: int = 32
 
@@ -369,13 +371,13 @@ def frame_size(type: int) -> int:
     """Encoded size of a frame type byte [bytes]; 0 if unknown."""
 
 def encode_sensor_frame(frame: SensorFrame) -> bytes:
-    """SensorFrame -> its 30 wire bytes."""
+    """SensorFrame -> its 31 wire bytes."""
 
 def encode_gps_frame(frame: GpsFrame) -> bytes:
-    """GpsFrame -> its 21 wire bytes."""
+    """GpsFrame -> its 22 wire bytes."""
 
 def encode_status_frame(frame: StatusFrame) -> bytes:
-    """StatusFrame -> its 28 wire bytes."""
+    """StatusFrame -> its 29 wire bytes."""
 
 def decode_sensor_frame(data: bytes) -> tuple[DecodeStatus, SensorFrame | None]:
     """bytes -> (DecodeStatus, SensorFrame or None)."""
@@ -400,8 +402,10 @@ def decode_angle(raw: int) -> float:
 def tick_delta(now: int, before: int) -> int:
     """Signed edges between two 16-bit ticks_* samples, across the wrap."""
 
-def crc8(data: bytes) -> int:
-    """CRC-8/SAE-J1850 (poly 0x1D, init 0xFF, xorout 0xFF) of the bytes."""
+def crc16(data: bytes) -> int:
+    """
+    Frame CRC-16 (poly 0xC107, init 0xFFFF, no reflection, xorout 0) of the bytes; sent high byte first.
+    """
 
 class LinkCounters:
     def __init__(self) -> None: ...

@@ -4,7 +4,7 @@
 #include <math.h>
 
 #include "rover/util/byte_codec.h"
-#include "rover/util/crc8.h"
+#include "rover/util/crc16.h"
 #include "rover/util/quantize.h"
 
 namespace rover {
@@ -67,10 +67,21 @@ void write_header(ByteWriter* w, FrameType type, uint8_t seq) {
   w->u8(seq);
 }
 
+static_assert(kCrcSize == 2, "the CRC is a 16-bit value");
+static_assert(kMaxFrameSizeHd5 == util::kCrc16MaxCodewordHd5, "HD limit of the CRC in use");
+
+// The CRC is the one big-endian field: sent high byte first, the frame reads as one polynomial
+// (MSB-first CRC convention), so an error burst across the payload/CRC boundary is still a burst.
+uint16_t stored_crc(const uint8_t* buf, size_t len) {
+  return static_cast<uint16_t>((static_cast<uint16_t>(buf[len - 2]) << 8) | buf[len - 1]);
+}
+
 // Appends the CRC of everything written so far; returns the frame size, 0 if it did not fit.
 size_t finish(ByteWriter* w, uint8_t* buf, size_t expected) {
   if (!w->ok() || w->size() + kCrcSize != expected) return 0;
-  w->u8(util::crc8(buf, expected - kCrcSize));
+  const uint16_t crc = util::crc16(buf, expected - kCrcSize);
+  w->u8(static_cast<uint8_t>(crc >> 8));
+  w->u8(static_cast<uint8_t>(crc & 0xFFu));
   return w->ok() ? expected : 0;
 }
 
@@ -192,7 +203,7 @@ size_t encode_status_frame(const StatusFrame& f, uint8_t* buf, size_t capacity) 
 DecodeStatus check_frame(const uint8_t* buf, size_t len, FrameType* type, uint8_t* seq) {
   if (buf == nullptr || len < kHeaderSize + kCrcSize) return DecodeStatus::kBadLength;
   // CRC first: a corrupted frame must not be classified by bytes that may themselves be corrupt.
-  if (util::crc8(buf, len - kCrcSize) != buf[len - kCrcSize]) return DecodeStatus::kBadCrc;
+  if (util::crc16(buf, len - kCrcSize) != stored_crc(buf, len)) return DecodeStatus::kBadCrc;
   if (buf[0] != kProtocolVersion) return DecodeStatus::kBadVersion;
   const size_t expected = frame_size(buf[1]);
   if (expected == 0) return DecodeStatus::kBadType;

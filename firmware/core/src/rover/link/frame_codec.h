@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Encode/decode of the board-to-board frames (frames.h) into explicit little-endian bytes:
-//   [0] version  [1] type  [2] seq  [3..n-2] payload  [n-1] CRC-8/SAE-J1850 over bytes 0..n-2
+//   [0] version  [1] type  [2] seq  [3..n-3] payload  [n-2..n-1] CRC-16 over bytes 0..n-3
+// (rover/util/crc16.h: poly 0xC107, HD 5 up to 32-byte frames), the CRC high byte first.
 // The length of a frame is fixed by its type; the transport (an I2C transfer, or a COBS packet on
 // UART) delimits it. Byte-by-byte layouts: docs/protocol.md.
 #include <stddef.h>
@@ -14,20 +15,20 @@ namespace link {
 
 /// version, type, seq.
 constexpr size_t kHeaderSize = 3;
-/// Trailing CRC-8.
-constexpr size_t kCrcSize = 1;
+/// Trailing CRC-16, high byte first.
+constexpr size_t kCrcSize = 2;
 /// Encoded sizes [bytes], header and CRC included.
-constexpr size_t kSensorFrameSize = 30;
-constexpr size_t kGpsFrameSize = 21;
-constexpr size_t kStatusFrameSize = 28;
+constexpr size_t kSensorFrameSize = 31;
+constexpr size_t kGpsFrameSize = 22;
+constexpr size_t kStatusFrameSize = 29;
 /// Longest frame of this protocol version.
-constexpr size_t kMaxFrameSize = 30;
-/// Longest frame for which CRC-8 (order 255) keeps Hamming distance 3: 255 bits -> 31 bytes.
-constexpr size_t kMaxFrameSizeHd3 = 31;
+constexpr size_t kMaxFrameSize = 31;
+/// Longest frame for which the CRC-16 keeps Hamming distance 5 (x has order 257: 257 bits -> 32 bytes).
+constexpr size_t kMaxFrameSizeHd5 = 32;
 
 static_assert(kSensorFrameSize <= kMaxFrameSize && kGpsFrameSize <= kMaxFrameSize &&
                   kStatusFrameSize <= kMaxFrameSize, "kMaxFrameSize covers every frame");
-static_assert(kMaxFrameSize <= kMaxFrameSizeHd3, "frames must stay short enough for CRC-8 HD=3");
+static_assert(kMaxFrameSize <= kMaxFrameSizeHd5, "frames must stay short enough for CRC-16 HD=5");
 static_assert(kMaxFrameSize <= kWireBufferSize, "a frame must fit one Arduino Wire transfer");
 
 /// Why a received frame was accepted or rejected (checked in this order).

@@ -5,8 +5,9 @@
 // codec quantises to the documented resolutions and saturates at the documented ranges.
 //   sensor board -> motor board: SensorFrame every control tick, GpsFrame on each new GPS fix
 //   motor board -> sensor board: StatusFrame (read back by the sensor board, the I2C master)
-// GPS has its own frame because one frame with a full lat/lon fix would not fit the 31 bytes that
-// keep CRC-8 at Hamming distance 3 (see crc8.h), and fixes come at 1-10 Hz, not at the control rate.
+// GPS has its own frame because one frame with a full lat/lon fix would not fit the 32-byte Wire
+// buffer (nor the 32 bytes that keep the CRC-16 at Hamming distance 5, see crc16.h), and fixes
+// come at 1-10 Hz, not at the control rate.
 #include <stddef.h>
 #include <stdint.h>
 
@@ -14,7 +15,8 @@ namespace rover {
 namespace link {
 
 /// Layout version carried in byte 0; any change to any frame's layout increments it.
-constexpr uint8_t kProtocolVersion = 1;
+/// 2: CRC-8 replaced by a 2-byte CRC-16 (every frame one byte longer).
+constexpr uint8_t kProtocolVersion = 2;
 /// 7-bit I2C address of the motor board (the slave); 0x08 is the lowest non-reserved address and
 /// clashes with nothing on the bus (MPU6050 0x68/0x69, HMC5883L 0x1E, QMC5883L 0x0D, PCF8574 LCD 0x20-0x27/0x38-0x3F).
 constexpr uint8_t kI2cAddress = 0x08;

@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: MIT
+#include "common.h"
+
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+#include <cctype>
+#include <cxxabi.h>
+
+namespace harness {
+
+std::string fmt(const char* f, ...) {
+  char buf[512];
+  va_list ap;
+  va_start(ap, f);
+  vsnprintf(buf, sizeof(buf), f, ap);
+  va_end(ap);
+  return buf;
+}
+
+char uart_role(const PinMap& pins, const std::string& role, char fallback) {
+  const int v = pins.get(role, -1);
+  if (v >= 0 && v <= 3) return static_cast<char>('0' + v);
+  if (v >= '0' && v <= '3') return static_cast<char>(v);
+  return fallback;
+}
+
+std::string tail(const std::string& s, size_t n) { return s.size() <= n ? s : s.substr(s.size() - n); }
+
+Json parse_status_line(const std::string& console) {
+  Json out = Json::object();
+  size_t pos = std::string::npos;
+  for (size_t p = console.find("status "); p != std::string::npos; p = console.find("status ", p + 1)) {
+    if (p == 0 || console[p - 1] == '\n' || console[p - 1] == ' ') pos = p;
+  }
+  if (pos == std::string::npos) return out;
+  const size_t eol = console.find('\n', pos);
+  std::string line = console.substr(pos, eol == std::string::npos ? std::string::npos : eol - pos);
+  while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+  std::vector<std::string> w;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && line[i] == ' ') ++i;
+    size_t j = i;
+    while (j < line.size() && line[j] != ' ') ++j;
+    if (j > i) w.push_back(line.substr(i, j - i));
+    i = j;
+  }
+  out["line"] = line;
+  for (size_t k = 1; k + 1 < w.size(); ++k) {
+    char* endp = nullptr;
+    const double v = strtod(w[k + 1].c_str(), &endp);
+    if (endp && *endp == 0 && !w[k + 1].empty() && !isdigit(static_cast<unsigned char>(w[k][0]))) {
+      out[w[k]] = v;
+      ++k;
+    }
+  }
+  return out;
+}
+
+std::string demangle(const std::string& name) {
+  int status = 0;
+  char* d = abi::__cxa_demangle(name.c_str(), nullptr, nullptr, &status);
+  if (status != 0 || !d) return name;
+  std::string out(d);
+  free(d);
+  // Keep it short: drop " [clone ...]" suffixes and the argument list (the parenthesis group that
+  // ends the name; "(anonymous namespace)" inside it stays).
+  for (size_t c = out.find(" [clone"); c != std::string::npos; c = out.find(" [clone")) out.erase(c);
+  while (!out.empty() && out.back() == ' ') out.pop_back();
+  if (!out.empty() && out.back() == ')') {
+    int depth = 0;
+    for (size_t i = out.size(); i-- > 0;) {
+      if (out[i] == ')') ++depth;
+      if (out[i] == '(' && --depth == 0) {
+        out.erase(i);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+Json timing_json(Avr& avr, const Options& opt) {
+  const double us_per_cycle = 1e6 / opt.freq_hz;
+  Json t = Json::object();
+  auto marker = [&](MarkerStats& m) {
+    Json j = Json::object();
+    j["pulses"] = m.count;
+    j["worst_cycles"] = m.high_max;
+    j["worst_us"] = m.high_max * us_per_cycle;
+    j["worst_at_ms"] = m.high_max_at * us_per_cycle / 1000.0;
+    j["mean_us"] = m.count ? static_cast<double>(m.high_sum) / m.count * us_per_cycle : 0.0;
+    j["period_mean_us"] = m.rise_count > 1 ? static_cast<double>(m.period_sum) / (m.rise_count - 1) * us_per_cycle : 0.0;
+    j["period_max_us"] = m.period_max * us_per_cycle;
+    return j;
+  };
+  t["loop"] = marker(avr.marker(0));
+  t["step"] = marker(avr.marker(1));
+  // Where the time goes: functions of the PC samples (ELF symbols; LTO inlines freely, so a
+  // sample lands in the function the code was inlined into).
+  const char* names[2] = {"loop", "step"};
+  for (int b = 0; b < 2; ++b) {
+    Json w = Json::array(), all = Json::array();
+    for (const auto& p : avr.profile(b, true, 10)) w.push(fmt("%5.1f%% %s", 100.0 * p.second, demangle(p.first).c_str()));
+    for (const auto& p : avr.profile(b, false, 10)) all.push(fmt("%5.1f%% %s", 100.0 * p.second, demangle(p.first).c_str()));
+    t[names[b]]["profile_worst"] = w;
+    t[names[b]]["profile_all"] = all;
+    Json wi = Json::array(), ai = Json::array();
+    for (const auto& p : avr.inclusive_profile(b, true, 14)) wi.push(fmt("%5.1f%% %s", 100.0 * p.second, demangle(p.first).c_str()));
+    for (const auto& p : avr.inclusive_profile(b, false, 14)) ai.push(fmt("%5.1f%% %s", 100.0 * p.second, demangle(p.first).c_str()));
+    t[names[b]]["inclusive_worst"] = wi;
+    t[names[b]]["inclusive_all"] = ai;
+  }
+  t["gpior0_writes"] = avr.gpior0_writes();
+  return t;
+}
+
+Json stack_json(Avr& avr, uint16_t paint_from) {
+  Json s = Json::object();
+  const uint16_t first = avr.first_unpainted(paint_from);
+  s["heap_start"] = paint_from;
+  s["ramend"] = avr.ramend();
+  s["deepest_painted_touch"] = first;
+  s["sp_min"] = avr.sp_min();
+  s["stack_used_max_bytes"] = avr.ramend() - avr.sp_min();
+  s["stack_free_min_bytes"] = static_cast<int>(first) - static_cast<int>(paint_from);
+  s["stack_free_min_by_sp_bytes"] = static_cast<int>(avr.sp_min()) + 1 - static_cast<int>(paint_from);
+  return s;
+}
+
+}  // namespace harness
