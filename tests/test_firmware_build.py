@@ -70,9 +70,6 @@ def test_motor_board_static_ram_within_budget(sizes):
     assert sizes["motor_board"]["ram"] <= RAM_LIMIT
 
 
-@pytest.mark.xfail(strict=True, reason="firmware/core keeps its string and constant tables in RAM "
-                   "(log columns, command names, ~1.8 kB on this board) and the SD block buffer needs "
-                   "512 B: see check_sizes.sh's symbol list; passes once the core uses ROVER_PROGMEM")
 def test_sensor_board_static_ram_within_budget(sizes):
     assert sizes["sensor_board"]["ram"] <= RAM_LIMIT
 

@@ -52,6 +52,13 @@ sd::SdLog g_sd;
 // How long setup waits for the compass detection (it sets the gain the board is built with) [us].
 constexpr uint32_t kDetectWaitUs = 300000;
 
+#if ROVER_ENABLE_SD
+// The SD card gets a loop pass's one block transfer (~0.7 ms at 8 MHz, plus the card's read
+// latency) only if the pass has used less than this so far [us]: a pass that formatted a log row
+// (3-6 ms of tick) or the LCD text leaves it to the next one, so no pass goes past ~5 ms for it.
+constexpr uint32_t kSdPollLatestUs = 2500;
+#endif
+
 Mpu6050Params gyro_params(const sensing::GyroParams& g) {
   Mpu6050Params p;
   p.range = g.range;
@@ -203,16 +210,33 @@ void SensorHal::write(uint32_t now_us, const app::SensorOutputs& out) {
   if (out.log_fresh) {
     serial_log_offer(out.log_line, out.log_size);
 #if ROVER_ENABLE_SD
-    if (_sd_ok) {
-      const sd::FatStatus st = g_sd.append(out.log_line, out.log_size);
-      _sd_ok = st == sd::FatStatus::kOk;
-      _sd_status = static_cast<uint8_t>(st);
-      if (_sd_ok) ++_sd_rows;
-    }
+    // No SPI here: the row is copied into the SD block buffer or, if that is busy, read from
+    // log_line later (which stays as it is until the next row). sd_service() writes it.
+    if (_sd_ok) sd_result(static_cast<uint8_t>(g_sd.queue(out.log_line, out.log_size)));
 #endif
   }
   serial_log_service();
   update_lcd(now_us, out);
+  sd_service(now_us);
+}
+
+void SensorHal::sd_service(uint32_t now_us) {
+#if ROVER_ENABLE_SD
+  if (!_sd_ok || micros() - now_us > kSdPollLatestUs) return;
+  sd_result(static_cast<uint8_t>(g_sd.poll()));  // nothing to do: returns at once, no SPI
+#else
+  (void)now_us;
+#endif
+}
+
+void SensorHal::sd_result(uint8_t status) {
+#if ROVER_ENABLE_SD
+  // kDiskFull / kFileFull only cost rows (counted); an I/O error turns the log off.
+  if (status != static_cast<uint8_t>(sd::FatStatus::kOk)) _sd_status = status;
+  _sd_ok = g_sd.ready();
+#else
+  (void)status;
+#endif
 }
 
 void SensorHal::update_lcd(uint32_t now_us, const app::SensorOutputs& out) {
@@ -268,8 +292,9 @@ void SensorHal::print_status() const {
   console_print_counter(F("log_dropped "), serial_log_dropped());
   console_print_counter(F("sd "), _sd_ok ? 1u : 0u);
   console_print_counter(F("sd_status "), _sd_status);
-  console_print_counter(F("sd_rows "), _sd_rows);
 #if ROVER_ENABLE_SD
+  console_print_counter(F("sd_rows "), g_sd.rows_written());  // the header line included
+  console_print_counter(F("sd_dropped "), g_sd.rows_dropped());
   console_print_counter(F("sd_card_error "), static_cast<uint8_t>(g_sd.card().error()));
 #endif
   console_port.println();

@@ -33,6 +33,9 @@ class SensorHal {
  private:
   void update_lcd(uint32_t now_us, const app::SensorOutputs& out);
   void start_io();
+  /// One SD block transfer, if the card is free, rows are waiting and the pass has time left.
+  void sd_service(uint32_t now_us);
+  void sd_result(uint8_t status);
 
   app::SensorBoard* _board{nullptr};
   HalSettings _settings{};
@@ -47,8 +50,7 @@ class SensorHal {
   uint32_t _last_status_us{0};
   bool _have_status{false};
   bool _sd_ok{false};
-  uint8_t _sd_status{0};  // last sd::FatStatus
-  uint32_t _sd_rows{0};
+  uint8_t _sd_status{0};  // last sd::FatStatus other than kOk
   uint32_t _loops{0};
 };
 

@@ -55,12 +55,19 @@ class AvrSpi {
     }
     return SPDR;
   }
-  /// n bytes out.
+  /// n bytes out; the next byte is fetched while the current one shifts (a block in ~0.6 ms at
+  /// 8 MHz instead of ~0.9 ms).
   void send(const uint8_t* src, uint16_t n) {
-    for (uint16_t i = 0; i < n; ++i) {
-      SPDR = src[i];
+    if (n == 0) return;
+    const uint8_t* const end = src + n;
+    SPDR = *src++;
+    while (src != end) {
+      const uint8_t b = *src++;
       while ((SPSR & _BV(SPIF)) == 0) {
       }
+      SPDR = b;
+    }
+    while ((SPSR & _BV(SPIF)) == 0) {
     }
   }
   /// n bytes in (0xFF out); the next byte is started before the last one is stored.

@@ -157,6 +157,8 @@ FatStatus FatLogger::finish(FatStatus s) {
 
 FatStatus FatLogger::io_error() {
   // The card state is unknown after a failed transfer: stop, and let mount() look again.
+  _dropped += _staged_records + (_pend != nullptr ? 1u : 0u);  // queued, never to be committed
+  reset_queue();
   _type = FatType::kNone;
   _open = false;
   _buf_valid = false;
@@ -202,7 +204,8 @@ uint32_t FatLogger::eoc() const { return _type == FatType::kFat16 ? kFat16Eoc : 
 // Volume
 
 FatStatus FatLogger::mount() {
-  if (_open && _unsynced != 0) sync();  // best effort: the card may be why mount() is called
+  if (_open) sync();  // best effort (queued records, the size): the card may be why mount() is called
+  reset_queue();
   _type = FatType::kNone;
   _open = false;
   _buf_valid = false;
@@ -644,24 +647,54 @@ FatStatus FatLogger::open_next_log() {
   _size = 0;
   _unsynced = 0;
   _log_number = number;
+  _records = 0;
+  _dropped = 0;
+  reset_queue();
   return finish(FatStatus::kOk);
+}
+
+// The open log's entry in _buf (which holds _dir_lba): start cluster, size, modification time.
+void FatLogger::fill_dir_entry(uint32_t size) {
+  uint8_t* e = _buf + _dir_index * kDirEntrySize;
+  put16(e + kDirClusterHigh, _type == FatType::kFat32 ? static_cast<uint16_t>(_first_cluster >> 16) : 0u);
+  put16(e + kDirClusterLow, static_cast<uint16_t>(_first_cluster));
+  put32(e + kDirFileSize, size);
+  put16(e + kDirWrtTime, _time);
+  put16(e + kDirWrtDate, _date);
+  put16(e + kDirAccDate, _date);
 }
 
 FatStatus FatLogger::write_dir_entry() {
   if (!load(_dir_lba)) return FatStatus::kIoError;
-  uint8_t* e = _buf + _dir_index * kDirEntrySize;
-  put16(e + kDirClusterHigh, _type == FatType::kFat32 ? static_cast<uint16_t>(_first_cluster >> 16) : 0u);
-  put16(e + kDirClusterLow, static_cast<uint16_t>(_first_cluster));
-  put32(e + kDirFileSize, _size);
-  put16(e + kDirWrtTime, _time);
-  put16(e + kDirWrtDate, _date);
-  put16(e + kDirAccDate, _date);
+  fill_dir_entry(_size);
   return store(_dir_lba) ? FatStatus::kOk : FatStatus::kIoError;
+}
+
+// First FAT copy's sector holding cluster's entry.
+uint32_t FatLogger::fat_entry_lba(uint32_t cluster) const {
+  return _fat_lba + (_type == FatType::kFat16 ? cluster * 2u : cluster * 4u) / kBlockSize;
+}
+
+// Set cluster's entry in _buf, which holds that FAT sector (any copy).
+void FatLogger::put_fat_entry(uint32_t cluster, uint32_t value) {
+  if (_type == FatType::kFat16) {
+    put16(_buf + (cluster * 2u) % kBlockSize, static_cast<uint16_t>(value));
+  } else {
+    uint8_t* p = _buf + (cluster * 4u) % kBlockSize;
+    put32(p, (get32(p) & ~kFat32Mask) | (value & kFat32Mask));  // the top 4 bits are reserved
+  }
 }
 
 FatStatus FatLogger::append(const char* data, uint16_t len) {
   if (!mounted()) return finish(FatStatus::kNotMounted);
   if (!_open) return finish(FatStatus::kNoFile);
+  if (!idle()) {  // queued records go first, in order
+    const FatStatus q = flush();
+    if (q == FatStatus::kIoError) return q;
+  }
+  _role = kRoleOther;  // idle: the queue needs nothing in _buf, which this append reuses
+  _fresh = 0;          // a cluster found ahead is still free: find_free() below finds it again
+  _scanned = 0;
   if (len == 0) return finish(FatStatus::kOk);
   if (len > kMaxAppendBytes) return finish(FatStatus::kTooLong);
   if (_size > 0xFFFFFFFFu - len) return finish(FatStatus::kFileFull);
@@ -718,12 +751,19 @@ FatStatus FatLogger::append(const char* data, uint16_t len) {
     if (write_dir_entry() != FatStatus::kOk) return io_error();
     _unsynced = 0;
   }
+  ++_records;
+  _end = _size;  // the queue carries on behind this record
+  _written_to = _size;
   return finish(FatStatus::kOk);
 }
 
 FatStatus FatLogger::sync() {
   if (!mounted()) return finish(FatStatus::kNotMounted);
   if (!_open) return finish(FatStatus::kNoFile);
+  if (!idle()) {
+    const FatStatus q = flush();
+    if (q == FatStatus::kIoError) return q;
+  }
   if (_unsynced == 0) return finish(FatStatus::kOk);
   if (write_dir_entry() != FatStatus::kOk) return io_error();
   _unsynced = 0;

@@ -11,6 +11,11 @@
 // the card is not fsck-clean are the FAT writes of a cluster allocation (fsck would see a cluster
 // chain one cluster longer than the size, or FAT copies that differ); mount() finds and repairs
 // exactly that on the next boot, before a new log is opened.
+//
+// Two ways to append: append() does the whole record at once (4+ block transfers, waiting for the
+// card), while queue() + poll() never wait: queue() only keeps a pointer to the record, and each
+// poll() copies what fits into the block buffer and does at most one block transfer, none while
+// the card is still programming. The same write order holds for both (fat_logger_queue.cpp).
 #include <stddef.h>
 #include <stdint.h>
 
@@ -86,6 +91,29 @@ class FatLogger {
   /// Modification time written with the next directory entry update (e.g. once GPS time is known).
   void set_timestamp(const FatTimestamp& ts);
 
+  // --- Queued appends (fat_logger_queue.cpp): nothing here waits for the card. -----------------
+  /// Queue one record of len (1..kMaxAppendBytes) bytes, without block I/O and without copying:
+  /// the next poll() copies it into the block buffer's free tail if there is room, else it waits
+  /// where it is, so data must stay unchanged until the next queue() call (a row buffer rewritten
+  /// only with the next row, like SensorOutputs::log_line, does). A record still waiting for its
+  /// bytes to be copied when the next queue() comes is dropped (records_dropped()). kOk: queued;
+  /// kTooLong, kFileFull (counted as dropped), kNotMounted, kNoFile: not queued.
+  FatStatus queue(const char* data, uint16_t len);
+  /// Move the queued records on by at most one block read or write (~0.7 ms of SPI at 8 MHz),
+  /// and by none while the device reports busy (BlockDevice::poll_ready) or when idle. Records
+  /// reach the card in order; each commit (directory entry) covers every whole record written so
+  /// far. kOk; kDiskFull when a record was dropped for want of a cluster (logging goes on);
+  /// kIoError when the logger stopped (as append()).
+  FatStatus poll();
+  /// poll() until idle() (blocking; ends at the device's busy timeout at the latest).
+  FatStatus flush();
+  /// Nothing queued, staged, unwritten or uncommitted.
+  bool idle() const;
+  /// Records of the open log made part of the file (committed) so far, by append() or queue().
+  uint32_t records_written() const { return _records; }
+  /// Records queue() accepted (or refused for kFileFull) that will never be written.
+  uint32_t records_dropped() const { return _dropped; }
+
   /// True after a successful mount() (and no I/O error since).
   bool mounted() const { return _type != FatType::kNone; }
   /// True while a log is open for append.
@@ -111,6 +139,22 @@ class FatLogger {
 
  private:
   struct ScanResult;
+  // What _buf holds for the queued appends.
+  enum Role : uint8_t {
+    kRoleOther = 0,  // nothing the queue needs (a FAT or directory sector, or nothing)
+    kRoleHeld = 1,   // a FAT / directory sector loaded and changed by a commit, not stored yet
+    kRoleData = 2,   // file sector _data_sector, valid from its start up to _end
+    kRoleTail = 3,   // file sector _data_sector, valid only in [_tail_from, _end): reload the rest
+  };
+  // One read-modify-write of a commit (fat_logger_queue.cpp).
+  enum CommitStep : uint8_t {
+    kStepNone = 0,
+    kStepDirStart = 1,  // a file's first cluster: the entry names it (size unchanged) ...
+    kStepLinkFrom = 2,  // last -> fresh (entries in two FAT sectors) ...
+    kStepLinkTo = 3,    // ... fresh = end of chain
+    kStepLinkBoth = 4,  // both entries in one FAT sector
+    kStepDir = 5,       // the size
+  };
 
   FatStatus finish(FatStatus s);
   FatStatus io_error();
@@ -132,6 +176,20 @@ class FatLogger {
   FatStatus repair_log(const ScanResult& scan);
   FatStatus extend_root(uint32_t last_cluster, uint32_t* dir_lba);
   FatStatus write_dir_entry();
+  void fill_dir_entry(uint32_t size);
+  uint32_t fat_entry_lba(uint32_t cluster) const;
+  void put_fat_entry(uint32_t cluster, uint32_t value);
+  // Queued appends (fat_logger_queue.cpp).
+  void reset_queue();
+  void stage();
+  void drop_pending();
+  FatStatus step();
+  FatStatus find_free_step();
+  bool prefetch_due() const;
+  FatStatus commit_step();
+  void start_commit();
+  bool cluster_known(uint32_t sector) const;
+  uint32_t file_sector_lba(uint32_t sector) const;
   FatStatus invalidate_free_count();
   uint32_t clusters_for(uint32_t size) const;
 
@@ -170,6 +228,27 @@ class FatLogger {
   uint32_t _size{0};
   uint32_t _log_number{0};
   FatStatus _status{FatStatus::kOk};
+
+  // Queued appends (fat_logger_queue.cpp). _size is the committed size there: what the directory
+  // entry on the card says once the last commit landed. 45 bytes; the queue itself is _buf.
+  const char* _pend{nullptr};  // record whose bytes are not all in _buf yet (the caller's memory)
+  uint16_t _pend_len{0};
+  uint16_t _pend_pos{0};       // bytes of it already copied into _buf
+  uint16_t _tail_from{0};      // kRoleTail: _buf[0, _tail_from) still to be read from the card
+  uint8_t _role{0};            // what _buf holds for the queue (fat_logger_queue.cpp)
+  uint8_t _commit_step{0};     // 0: no commit running
+  uint8_t _commit_copy{0xFF};  // copies of the step's sector stored; 0xFF: sector not loaded yet
+  bool _dirty{false};          // _buf holds staged bytes that are not on the card yet
+  bool _rewritten{false};      // the sector was written again while its commit was due
+  uint16_t _staged_records{0};  // whole records staged but not committed
+  uint16_t _commit_records{0};  // ... of which the next commit covers
+  uint32_t _end{0};            // end of the staged bytes (file offset, >= _size)
+  uint32_t _written_to{0};     // record boundary up to which the data is on the card (>= _size)
+  uint32_t _data_sector{0};    // file sector (offset / 512) in _buf (kRoleData, kRoleTail)
+  uint32_t _fresh{0};          // free cluster for the file's next cluster, not in the FAT yet
+  uint32_t _scanned{0};        // clusters looked at by the free-cluster search so far
+  uint32_t _records{0};
+  uint32_t _dropped{0};
 };
 
 }  // namespace sd

@@ -53,11 +53,17 @@ class SdCard {
   /// Initialise the card (blocking: <= ~init_timeout_ms with a card, a few ms without). True if usable.
   bool begin();
   /// Read block lba into dst[512].
-  bool read_block(uint32_t lba, uint8_t* dst);
+  bool read_block(uint32_t lba, uint8_t* dst) { return read_block_prefix(lba, dst, kBlockSize); }
+  /// Read block lba, keep its first n bytes in dst[0..n) and clock the rest past (dst[n..] stays
+  /// as it was; the CRC, in CRC mode, still covers the whole block). Same time as a whole block.
+  bool read_block_prefix(uint32_t lba, uint8_t* dst, uint16_t n);
   /// Write src[512] to block lba; true once the card accepted (and, unless deferred, programmed) it.
   bool write_block(uint32_t lba, const uint8_t* src);
   /// Wait until a deferred write has been programmed; true if the card is ready.
   bool wait_ready();
+  /// One look at the card without waiting (2 SPI bytes): kBusy while a deferred write is still
+  /// being programmed, kFailed once that has lasted longer than write_timeout_ms (or before begin()).
+  DeviceReady poll_ready();
 
   /// This card as a BlockDevice for the FAT logger (keeps a pointer to this object).
   BlockDevice block_device() {
@@ -65,6 +71,8 @@ class SdCard {
     d.context = this;
     d.read_block = &SdCard::read_thunk;
     d.write_block = &SdCard::write_thunk;
+    d.poll_ready = &SdCard::ready_thunk;
+    d.read_prefix = &SdCard::prefix_thunk;
     return d;
   }
 
@@ -83,6 +91,10 @@ class SdCard {
   }
   static bool write_thunk(void* ctx, uint32_t lba, const uint8_t* block) {
     return static_cast<SdCard*>(ctx)->write_block(lba, block);
+  }
+  static DeviceReady ready_thunk(void* ctx) { return static_cast<SdCard*>(ctx)->poll_ready(); }
+  static bool prefix_thunk(void* ctx, uint32_t lba, uint8_t* block, uint16_t n) {
+    return static_cast<SdCard*>(ctx)->read_block_prefix(lba, block, n);
   }
 
   bool fail(SdError e) {
@@ -145,6 +157,8 @@ class SdCard {
   SdCardType _type{SdCardType::kNone};
   SdError _error{SdError::kNone};
   uint8_t _last{0xFF};
+  bool _busy_seen{false};    // poll_ready() found the card busy; since _busy_since_ms
+  uint32_t _busy_since_ms{0};
   uint32_t _ocr{0};
 };
 
@@ -152,6 +166,7 @@ template <class Spi>
 bool SdCard<Spi>::begin() {
   if (_type != SdCardType::kNone) wait_ready();  // re-init: let a deferred write finish first
   _type = SdCardType::kNone;
+  _busy_seen = false;
   _ocr = 0;
   _spi.begin();
   _spi.set_slow();
@@ -219,7 +234,8 @@ bool SdCard<Spi>::begin() {
 }
 
 template <class Spi>
-bool SdCard<Spi>::read_block(uint32_t lba, uint8_t* dst) {
+bool SdCard<Spi>::read_block_prefix(uint32_t lba, uint8_t* dst, uint16_t n) {
+  if (n > kBlockSize) n = kBlockSize;
   uint32_t addr;
   if (!address(lba, &addr)) {
     _error = (_type == SdCardType::kNone) ? SdError::kNotInitialized : SdError::kBadAddress;
@@ -234,11 +250,21 @@ bool SdCard<Spi>::read_block(uint32_t lba, uint8_t* dst) {
   }
   _last = token;
   if (token != kDataStartToken) return fail(SdError::kReadToken);
-  _spi.receive(dst, kBlockSize);
+  _spi.receive(dst, n);
+  uint16_t sum = _params.use_crc ? sd_crc16(dst, n) : 0u;
+  // The rest in chunks through receive(), whose loop overlaps the bytes (transfer() per byte
+  // would take ~3x as long on the AVR).
+  uint8_t scratch[16];
+  for (uint16_t left = static_cast<uint16_t>(kBlockSize - n); left > 0;) {
+    const uint16_t k = left < sizeof scratch ? left : static_cast<uint16_t>(sizeof scratch);
+    _spi.receive(scratch, k);
+    if (_params.use_crc) sum = sd_crc16_update(sum, scratch, k);
+    left = static_cast<uint16_t>(left - k);
+  }
   uint16_t crc = static_cast<uint16_t>(_spi.transfer(0xFF) << 8);
   crc = static_cast<uint16_t>(crc | _spi.transfer(0xFF));
   end_transaction();
-  if (_params.use_crc && crc != sd_crc16(dst, kBlockSize)) {
+  if (_params.use_crc && crc != sum) {
     _error = SdError::kReadCrc;
     return false;
   }
@@ -280,6 +306,28 @@ bool SdCard<Spi>::wait_ready() {
   end_transaction();
   if (!ready) _error = SdError::kBusyTimeout;
   return ready;
+}
+
+template <class Spi>
+DeviceReady SdCard<Spi>::poll_ready() {
+  if (_type == SdCardType::kNone) return DeviceReady::kFailed;
+  _spi.select();
+  const uint8_t b = _spi.transfer(0xFF);
+  end_transaction();
+  if (b == 0xFF) {
+    _busy_seen = false;
+    return DeviceReady::kReady;
+  }
+  const uint32_t now = _spi.now_ms();
+  if (!_busy_seen) {
+    _busy_seen = true;
+    _busy_since_ms = now;
+  } else if (static_cast<uint32_t>(now - _busy_since_ms) > _params.write_timeout_ms) {
+    _busy_seen = false;
+    _error = SdError::kBusyTimeout;
+    return DeviceReady::kFailed;
+  }
+  return DeviceReady::kBusy;
 }
 
 }  // namespace sd

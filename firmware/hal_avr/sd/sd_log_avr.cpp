@@ -28,14 +28,15 @@ FatStatus SdLog::begin(bool write_header) {
   if (s != FatStatus::kOk || !write_header) return s;
   char header[log::kHeaderChars + 1];
   const size_t n = log::format_header(header, sizeof header);
-  return _fat.append(header, static_cast<uint16_t>(n));
+  // Through the queue, waiting here (the header lives on this stack frame): the sketch then needs
+  // no blocking append() and the linker drops it (~1 KB of flash).
+  s = _fat.queue(header, static_cast<uint16_t>(n));
+  if (s == FatStatus::kOk) s = _fat.flush();
+  return s;
 }
 
 FatStatus SdLog::append(const char* data, uint16_t len) {
-  if (!_fat.file_open()) {
-    const FatStatus last = _fat.last_status();
-    return last == FatStatus::kOk ? FatStatus::kNoFile : last;
-  }
+  if (!_fat.file_open()) return off_status();
   return _fat.append(data, len);
 }
 

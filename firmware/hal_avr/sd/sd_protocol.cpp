@@ -18,9 +18,10 @@ uint8_t sd_crc7(const uint8_t* data, size_t len) {
   return static_cast<uint8_t>(crc & 0x7Fu);
 }
 
-uint16_t sd_crc16(const uint8_t* data, size_t len) {
+uint16_t sd_crc16(const uint8_t* data, size_t len) { return sd_crc16_update(0, data, len); }
+
+uint16_t sd_crc16_update(uint16_t crc, const uint8_t* data, size_t len) {
   // Byte-wise shift form of CRC-CCITT without a table (Dallas/Maxim trick): ~20 cycles per byte.
-  uint16_t crc = 0;
   for (size_t i = 0; i < len; ++i) {
     crc = static_cast<uint16_t>((crc >> 8) | (crc << 8));
     crc ^= data[i];

@@ -48,6 +48,8 @@ constexpr uint8_t kCommandFrameSize = 6;
 uint8_t sd_crc7(const uint8_t* data, size_t len);
 /// CRC16-CCITT (polynomial 0x1021, initial 0, "XMODEM") of data, as sent after a data block.
 uint16_t sd_crc16(const uint8_t* data, size_t len);
+/// CRC16 of the bytes before, crc, continued over data (sd_crc16(a + b) = update(sd_crc16(a), b)).
+uint16_t sd_crc16_update(uint16_t crc, const uint8_t* data, size_t len);
 /// Fill frame[kCommandFrameSize]: 0x40 | cmd, arg big-endian, (CRC7 << 1) | end bit.
 void sd_command_frame(uint8_t cmd, uint32_t arg, uint8_t* frame);
 

@@ -291,3 +291,25 @@ TEST(BoardConfig, NamesMatchTheCommandWords) {
   EXPECT_STREQ(rover::app::variant_name(Variant::kSeed), "seed");
   EXPECT_STREQ(rover::app::environment_name(Environment::kOutdoor), "outdoor");
 }
+
+// The *_flash twins (flash strings on the AVR) spell every value, in range or not, the same.
+TEST(BoardConfig, FlashNamesEqualRamNames) {
+  namespace a = rover::app;
+  for (int v = 0; v < 12; ++v) {
+    const uint8_t u = static_cast<uint8_t>(v);
+    EXPECT_STREQ(a::config_status_name_flash(static_cast<ConfigStatus>(u)),
+                 a::config_status_name(static_cast<ConfigStatus>(u)));
+    EXPECT_STREQ(a::command_result_name_flash(static_cast<CommandResult>(u)),
+                 a::command_result_name(static_cast<CommandResult>(u)));
+    EXPECT_STREQ(a::mode_name_flash(static_cast<rlink::Mode>(u)), a::mode_name(static_cast<rlink::Mode>(u)));
+    EXPECT_STREQ(a::observer_name_flash(static_cast<rlink::ObserverKind>(u)),
+                 a::observer_name(static_cast<rlink::ObserverKind>(u)));
+    EXPECT_STREQ(a::variant_name_flash(static_cast<Variant>(u)), a::variant_name(static_cast<Variant>(u)));
+    EXPECT_STREQ(a::environment_name_flash(static_cast<Environment>(u)),
+                 a::environment_name(static_cast<Environment>(u)));
+  }
+  EXPECT_STREQ(a::mode_name(static_cast<rlink::Mode>(7)), "target");  // out of range: the old fallbacks
+  EXPECT_STREQ(a::variant_name(static_cast<Variant>(7)), "default");
+  EXPECT_STREQ(a::environment_name(static_cast<Environment>(7)), "indoor");
+  EXPECT_STREQ(a::observer_name(static_cast<rlink::ObserverKind>(7)), "unknown");
+}

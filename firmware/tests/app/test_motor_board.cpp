@@ -448,6 +448,16 @@ TEST(MotorBoard, LineModeDrivesStraightOnTheLine) {
   EXPECT_STREQ(app::guidance_state_name(rlink::Mode::kLine, st.guidance_state), "straight");
 }
 
+TEST(MotorBoard, FlashGuidanceStateNamesEqualRamNames) {
+  for (rlink::Mode m : {rlink::Mode::kTarget, rlink::Mode::kLine}) {
+    for (int g = 0; g < 16; ++g) {
+      const uint8_t u = static_cast<uint8_t>(g);
+      EXPECT_STREQ(app::guidance_state_name_flash(m, u), app::guidance_state_name(m, u));
+    }
+  }
+  EXPECT_STREQ(app::guidance_state_name(rlink::Mode::kTarget, 1), "escape");
+}
+
 TEST(MotorBoard, LineModeTurnsTowardsTheLine) {
   BoardConfig cfg;
   cfg.mode = rlink::Mode::kLine;

@@ -297,6 +297,14 @@ TEST(LineFollower, StateNamesAreDistinct) {
   EXPECT_EQ(names.size(), rover::guidance::kLineStateCount);
 }
 
+TEST(LineFollower, FlashStateNamesEqualRamNames) {
+  for (uint8_t s = 0; s <= rover::guidance::kLineStateCount; ++s) {  // one past the end: "?"
+    EXPECT_STREQ(rover::guidance::line_state_name_flash(static_cast<LineState>(s)),
+                 line_state_name(static_cast<LineState>(s)));
+  }
+  EXPECT_STREQ(line_state_name(static_cast<LineState>(rover::guidance::kLineStateCount)), "?");
+}
+
 TEST(LineFollower, CommandsMatchStates) {
   LineFollower f;
   const LineFollowerParams p = f.params();

@@ -42,6 +42,19 @@ TEST(FixedText, UnsignedDigits) {
   EXPECT_EQ(u32(4294967295u), "4294967295");
 }
 
+TEST(FixedText, DigitCountsAtEveryPowerOfTen) {
+  uint32_t p = 1;
+  for (int digits = 1; digits <= 10; ++digits, p *= 10u) {
+    EXPECT_EQ(u32(p), std::to_string(p));
+    if (p > 1) {
+      EXPECT_EQ(u32(p - 1u), std::to_string(p - 1u));
+    }
+    if (digits < 10) {
+      EXPECT_EQ(u32(p * 10u - 1u), std::to_string(p * 10u - 1u));
+    }
+  }
+}
+
 TEST(FixedText, ZeroPaddingOfDecimals) {
   EXPECT_EQ(fixed(5, 3), "0.005");
   EXPECT_EQ(fixed(50, 3), "0.050");
@@ -95,6 +108,25 @@ TEST(FixedText, TruncationIsReportedAndNeverOverflows) {
   none.put_char('a');
   EXPECT_TRUE(none.truncated());
   EXPECT_EQ(none.length(), 0u);
+}
+
+// A number is appended in one piece when it fits and character by character when it does not:
+// both must give the same cut-off prefix and the same exact-fit boundary.
+TEST(FixedText, NumbersFillTheBufferToTheLastByte) {
+  char buf[8];
+  TextWriter exact(buf, 6);
+  exact.put_u32(12345);
+  EXPECT_FALSE(exact.truncated());
+  EXPECT_STREQ(buf, "12345");
+  TextWriter cut(buf, 5);
+  cut.put_u32(12345);
+  EXPECT_TRUE(cut.truncated());
+  EXPECT_STREQ(buf, "1234");
+  TextWriter cut_decimals(buf, 4);
+  cut_decimals.put_char('x');
+  cut_decimals.put_fixed(1234, 3);  // "1.234": only "1." fits after the x
+  EXPECT_TRUE(cut_decimals.truncated());
+  EXPECT_STREQ(buf, "x1.");
 }
 
 TEST(FixedText, ParsesWhatItFormats) {

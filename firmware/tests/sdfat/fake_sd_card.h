@@ -87,6 +87,10 @@ class FakeSdCard {
   int writes{0};
   bool crc_mode{false};
   std::vector<uint8_t> commands;
+  /// SPI bytes clocked so far, both ways.
+  uint64_t bytes() const { return _bytes; }
+  /// Busy bytes still to come from the last write (the card is programming).
+  int busy_left() const { return _busy; }
 
  private:
   void r1(uint8_t v) {

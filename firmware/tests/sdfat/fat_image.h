@@ -24,8 +24,8 @@ namespace sdtest {
 
 namespace fs = std::filesystem;
 
-/// Image in RAM as a BlockDevice. writes_left < 0: unlimited; otherwise writes beyond it fail
-/// (the card lost power), and so does everything after.
+/// Image in RAM as a BlockDevice (with prefix reads, never busy). writes_left < 0: unlimited;
+/// otherwise writes beyond it fail (the card lost power), and so does everything after.
 struct MemoryDevice {
   std::vector<uint8_t> image;
   long writes_left{-1};
@@ -42,6 +42,7 @@ struct MemoryDevice {
     d.context = this;
     d.read_block = &MemoryDevice::read;
     d.write_block = &MemoryDevice::write;
+    d.read_prefix = &MemoryDevice::read_prefix;
     return d;
   }
   static bool read(void* ctx, uint32_t lba, uint8_t* block) {
@@ -49,6 +50,14 @@ struct MemoryDevice {
     const size_t off = static_cast<size_t>(lba) * 512u;
     if (self->fail_reads || off + 512u > self->image.size()) return false;
     std::memcpy(block, self->image.data() + off, 512);
+    ++self->reads;
+    return true;
+  }
+  static bool read_prefix(void* ctx, uint32_t lba, uint8_t* block, uint16_t n) {
+    auto* self = static_cast<MemoryDevice*>(ctx);
+    const size_t off = static_cast<size_t>(lba) * 512u;
+    if (self->fail_reads || off + 512u > self->image.size() || n > 512u) return false;
+    std::memcpy(block, self->image.data() + off, n);
     ++self->reads;
     return true;
   }

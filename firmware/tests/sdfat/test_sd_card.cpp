@@ -255,3 +255,86 @@ TEST(SdCard, ReinitialisesAfterDeferredWrite) {
   EXPECT_EQ(fake.begins, 2);
   ASSERT_TRUE(card.read_block(1, block));
 }
+
+TEST(SdCard, PrefixReadKeepsTheRestOfTheBuffer) {
+  std::vector<uint8_t> img = pattern_image(8);
+  for (const bool crc : {false, true}) {
+    Card::Params p;
+    p.use_crc = crc;
+    FakeSdCard fake(&img, {});
+    Card card(fake, p);
+    ASSERT_TRUE(card.begin());
+    uint8_t block[512];
+    std::fill(block, block + 512, 0xA5);
+    ASSERT_TRUE(card.read_block_prefix(3, block, 100));
+    EXPECT_TRUE(std::equal(block, block + 100, img.begin() + 3 * 512));
+    EXPECT_TRUE(std::all_of(block + 100, block + 512, [](uint8_t b) { return b == 0xA5; }));
+    ASSERT_TRUE(card.read_block_prefix(4, block, 0));  // the whole block clocked past
+    EXPECT_EQ(block[0], img[3 * 512]);
+    ASSERT_TRUE(card.read_block(5, block));  // and the card is in step afterwards
+    EXPECT_TRUE(std::equal(block, block + 512, img.begin() + 5 * 512));
+  }
+  {
+    FakeSdCard::Options o;
+    o.corrupt_read_crc = true;
+    Card::Params p;
+    p.use_crc = true;
+    FakeSdCard fake(&img, o);
+    Card card(fake, p);
+    ASSERT_TRUE(card.begin());
+    uint8_t block[512];
+    EXPECT_FALSE(card.read_block_prefix(2, block, 10));  // CRC over all 512 bytes
+    EXPECT_EQ(card.error(), SdError::kReadCrc);
+  }
+}
+
+TEST(SdCard, PollReadySeesDeferredBusyWithoutWaiting) {
+  std::vector<uint8_t> img = pattern_image(8);
+  FakeSdCard::Options o;
+  o.write_busy = 50;
+  Card::Params p;
+  p.defer_write_busy = true;
+  FakeSdCard fake(&img, o);
+  Card card(fake, p);
+  EXPECT_EQ(card.poll_ready(), rover::sd::DeviceReady::kFailed);  // before begin()
+  ASSERT_TRUE(card.begin());
+  EXPECT_EQ(card.poll_ready(), rover::sd::DeviceReady::kReady);
+  uint8_t block[512] = {};
+  ASSERT_TRUE(card.write_block(1, block));
+  int busy = 0;
+  for (;;) {
+    const uint64_t before = fake.bytes();
+    const rover::sd::DeviceReady r = card.poll_ready();
+    EXPECT_LE(fake.bytes() - before, 2u);  // one look: CS low, one byte, CS high, one byte
+    if (r != rover::sd::DeviceReady::kBusy) {
+      EXPECT_EQ(r, rover::sd::DeviceReady::kReady);
+      break;
+    }
+    ++busy;
+    ASSERT_LT(busy, 1000);
+  }
+  EXPECT_EQ(busy, 50);
+  const uint64_t before = fake.bytes();
+  ASSERT_TRUE(card.read_block(1, block));  // no busy bytes left to wait through
+  EXPECT_LE(fake.bytes() - before, 540u);
+}
+
+TEST(SdCard, PollReadyTimesOutOnACardThatStaysBusy) {
+  std::vector<uint8_t> img = pattern_image(8);
+  FakeSdCard::Options o;
+  o.write_busy_forever = true;
+  Card::Params p;
+  p.defer_write_busy = true;
+  FakeSdCard fake(&img, o);
+  Card card(fake, p);
+  ASSERT_TRUE(card.begin());
+  uint8_t block[512] = {};
+  ASSERT_TRUE(card.write_block(1, block));
+  const uint32_t t0 = fake.now_ms();
+  rover::sd::DeviceReady r = rover::sd::DeviceReady::kBusy;
+  while (r == rover::sd::DeviceReady::kBusy && fake.now_ms() - t0 < 2000) r = card.poll_ready();
+  EXPECT_EQ(r, rover::sd::DeviceReady::kFailed);
+  EXPECT_EQ(card.error(), SdError::kBusyTimeout);
+  EXPECT_GE(fake.now_ms() - t0, 600u);
+  EXPECT_LE(fake.now_ms() - t0, 610u);
+}

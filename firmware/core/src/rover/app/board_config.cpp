@@ -7,6 +7,7 @@
 #include "rover/log/fixed_text.h"
 #include "rover/util/byte_codec.h"
 #include "rover/util/crc8.h"
+#include "rover/util/flash.h"
 
 namespace rover {
 namespace app {
@@ -50,14 +51,13 @@ char lower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' +
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
 
-/// Case-insensitive match of a word against a lower-case keyword.
+/// Case-insensitive match of a word against a lower-case keyword in flash (ROVER_PSTR).
 bool word_is(const Word& w, const char* keyword) {
-  const size_t n = strlen(keyword);
-  if (n != w.len) return false;
   for (uint8_t i = 0; i < w.len; ++i) {
-    if (lower(w.text[i]) != keyword[i]) return false;
+    const char k = util::flash_char(keyword + i);
+    if (k == '\0' || lower(w.text[i]) != k) return false;
   }
-  return true;
+  return util::flash_char(keyword + w.len) == '\0';
 }
 
 /// Split into at most kMaxWords words; returns the count, or kMaxWords + 1 when there are more
@@ -81,11 +81,11 @@ uint8_t split_words(const char* line, size_t len, Word* words) {
 }
 
 bool parse_variant(const Word& w, Variant* out) {
-  if (word_is(w, "default")) {
+  if (word_is(w, ROVER_PSTR("default"))) {
     *out = Variant::kDefault;
     return true;
   }
-  if (word_is(w, "seed")) {
+  if (word_is(w, ROVER_PSTR("seed"))) {
     *out = Variant::kSeed;
     return true;
   }
@@ -93,13 +93,13 @@ bool parse_variant(const Word& w, Variant* out) {
 }
 
 bool parse_observer(const Word& w, link::ObserverKind* out) {
-  if (word_is(w, "dead_reckoning") || word_is(w, "dr")) {
+  if (word_is(w, ROVER_PSTR("dead_reckoning")) || word_is(w, ROVER_PSTR("dr"))) {
     *out = link::ObserverKind::kDeadReckoning;
-  } else if (word_is(w, "kalman") || word_is(w, "kf")) {
+  } else if (word_is(w, ROVER_PSTR("kalman")) || word_is(w, ROVER_PSTR("kf"))) {
     *out = link::ObserverKind::kKalman;
-  } else if (word_is(w, "ekf")) {
+  } else if (word_is(w, ROVER_PSTR("ekf"))) {
     *out = link::ObserverKind::kEkf;
-  } else if (word_is(w, "locator")) {
+  } else if (word_is(w, ROVER_PSTR("locator"))) {
     *out = link::ObserverKind::kLocator;
   } else {
     return false;
@@ -126,57 +126,57 @@ CommandResult expect_count(uint8_t count, uint8_t wanted) {
 CommandResult apply_words(const Word* w, uint8_t count, BoardConfig* c) {
   const Word& cmd = w[0];
   CommandResult r;
-  if (word_is(cmd, "defaults")) {
+  if (word_is(cmd, ROVER_PSTR("defaults"))) {
     r = expect_count(count, 1);
-    if (r == CommandResult::kOk) *c = BoardConfig();
+    if (r == CommandResult::kOk) *c = util::flash_default<BoardConfig>();
     return r;
   }
-  if (word_is(cmd, "mode")) {
+  if (word_is(cmd, ROVER_PSTR("mode"))) {
     if ((r = expect_count(count, 2)) != CommandResult::kOk) return r;
-    if (word_is(w[1], "target")) {
+    if (word_is(w[1], ROVER_PSTR("target"))) {
       c->mode = link::Mode::kTarget;
-    } else if (word_is(w[1], "line")) {
+    } else if (word_is(w[1], ROVER_PSTR("line"))) {
       c->mode = link::Mode::kLine;
     } else {
       return CommandResult::kBadArgument;
     }
     return CommandResult::kOk;
   }
-  if (word_is(cmd, "observer")) {
+  if (word_is(cmd, ROVER_PSTR("observer"))) {
     if ((r = expect_count(count, 2)) != CommandResult::kOk) return r;
     return parse_observer(w[1], &c->observer) ? CommandResult::kOk : CommandResult::kBadArgument;
   }
   Variant* slot = nullptr;
-  if (word_is(cmd, "guidance")) slot = &c->guidance;
-  if (word_is(cmd, "speed")) slot = &c->speed;
-  if (word_is(cmd, "heading")) slot = &c->heading;
-  if (word_is(cmd, "estimator")) slot = &c->estimator;
-  if (word_is(cmd, "control")) slot = &c->control;
+  if (word_is(cmd, ROVER_PSTR("guidance"))) slot = &c->guidance;
+  if (word_is(cmd, ROVER_PSTR("speed"))) slot = &c->speed;
+  if (word_is(cmd, ROVER_PSTR("heading"))) slot = &c->heading;
+  if (word_is(cmd, ROVER_PSTR("estimator"))) slot = &c->estimator;
+  if (word_is(cmd, ROVER_PSTR("control"))) slot = &c->control;
   if (slot != nullptr) {
     if ((r = expect_count(count, 2)) != CommandResult::kOk) return r;
     return parse_variant(w[1], slot) ? CommandResult::kOk : CommandResult::kBadArgument;
   }
-  if (word_is(cmd, "variants")) {
+  if (word_is(cmd, ROVER_PSTR("variants"))) {
     if ((r = expect_count(count, 2)) != CommandResult::kOk) return r;
     Variant v;
     if (!parse_variant(w[1], &v)) return CommandResult::kBadArgument;
     c->guidance = c->speed = c->heading = c->estimator = c->control = v;
     return CommandResult::kOk;
   }
-  if (word_is(cmd, "env") || word_is(cmd, "environment")) {
+  if (word_is(cmd, ROVER_PSTR("env")) || word_is(cmd, ROVER_PSTR("environment"))) {
     if ((r = expect_count(count, 2)) != CommandResult::kOk) return r;
-    if (word_is(w[1], "indoor")) {
+    if (word_is(w[1], ROVER_PSTR("indoor"))) {
       c->environment = Environment::kIndoor;
-    } else if (word_is(w[1], "outdoor")) {
+    } else if (word_is(w[1], ROVER_PSTR("outdoor"))) {
       c->environment = Environment::kOutdoor;
     } else {
       return CommandResult::kBadArgument;
     }
     return CommandResult::kOk;
   }
-  if (word_is(cmd, "target")) {
+  if (word_is(cmd, ROVER_PSTR("target"))) {
     int32_t a = 0, b = 0;
-    if (count >= 2 && word_is(w[1], "gps")) {
+    if (count >= 2 && word_is(w[1], ROVER_PSTR("gps"))) {
       if ((r = parse_pair(w, count, 2, 7, &a, &b)) != CommandResult::kOk) return r;
       if (!lat_ok(a) || !lon_ok(b)) return CommandResult::kOutOfRange;
       c->target_kind = TargetKind::kGps;
@@ -193,7 +193,7 @@ CommandResult apply_words(const Word* w, uint8_t count, BoardConfig* c) {
     c->target_y_m = y_m;
     return CommandResult::kOk;
   }
-  if (word_is(cmd, "origin")) {
+  if (word_is(cmd, ROVER_PSTR("origin"))) {
     int32_t a = 0, b = 0;
     if ((r = parse_pair(w, count, 1, 7, &a, &b)) != CommandResult::kOk) return r;
     if (!lat_ok(a) || !lon_ok(b)) return CommandResult::kOutOfRange;
@@ -205,6 +205,34 @@ CommandResult apply_words(const Word* w, uint8_t count, BoardConfig* c) {
 }
 
 }  // namespace
+
+// ---- names: one list per enum gives the RAM function and its flash twin (*_name_flash) ---------
+
+#define ROVER_CONFIG_STATUS_NAMES(X)          \
+  X(ConfigStatus::kOk, "ok")                  \
+  X(ConfigStatus::kBadLength, "bad_length")   \
+  X(ConfigStatus::kBadMagic, "bad_magic")     \
+  X(ConfigStatus::kBadCrc, "bad_crc")         \
+  X(ConfigStatus::kBadVersion, "bad_version") \
+  X(ConfigStatus::kBadValue, "bad_value")
+#define ROVER_COMMAND_RESULT_NAMES(X)                       \
+  X(CommandResult::kOk, "ok")                               \
+  X(CommandResult::kEmpty, "empty")                         \
+  X(CommandResult::kUnknownCommand, "unknown_command")      \
+  X(CommandResult::kBadArgument, "bad_argument")            \
+  X(CommandResult::kMissingArgument, "missing_argument")    \
+  X(CommandResult::kTooManyArguments, "too_many_arguments") \
+  X(CommandResult::kOutOfRange, "out_of_range")
+// For a value outside the enum, mode, variant and environment keep their old two-way choice
+// (the fallback of ROVER_NAME_FUNCTIONS below: "target", "default", "indoor").
+#define ROVER_MODE_NAMES(X) X(link::Mode::kTarget, "target") X(link::Mode::kLine, "line")
+#define ROVER_OBSERVER_NAMES(X)                           \
+  X(link::ObserverKind::kDeadReckoning, "dead_reckoning") \
+  X(link::ObserverKind::kKalman, "kalman")                \
+  X(link::ObserverKind::kEkf, "ekf")                      \
+  X(link::ObserverKind::kLocator, "locator")
+#define ROVER_VARIANT_NAMES(X) X(Variant::kSeed, "seed") X(Variant::kDefault, "default")
+#define ROVER_ENVIRONMENT_NAMES(X) X(Environment::kIndoor, "indoor") X(Environment::kOutdoor, "outdoor")
 
 bool config_valid(const BoardConfig& c) {
   return static_cast<uint8_t>(c.mode) <= static_cast<uint8_t>(link::Mode::kLine) &&
@@ -218,17 +246,7 @@ bool config_valid(const BoardConfig& c) {
          lon_ok(c.origin_lon_e7);
 }
 
-const char* config_status_name(ConfigStatus status) {
-  switch (status) {
-    case ConfigStatus::kOk: return "ok";
-    case ConfigStatus::kBadLength: return "bad_length";
-    case ConfigStatus::kBadMagic: return "bad_magic";
-    case ConfigStatus::kBadCrc: return "bad_crc";
-    case ConfigStatus::kBadVersion: return "bad_version";
-    case ConfigStatus::kBadValue: return "bad_value";
-  }
-  return "unknown";
-}
+ROVER_NAME_FUNCTIONS(config_status_name, ConfigStatus, ROVER_CONFIG_STATUS_NAMES, "unknown")
 
 size_t encode_config(const BoardConfig& c, uint8_t* buf, size_t capacity) {
   if (buf == nullptr || capacity < kConfigSize || !config_valid(c)) return 0;
@@ -267,7 +285,7 @@ ConfigStatus decode_config(const uint8_t* buf, size_t len, BoardConfig* out) {
       env > static_cast<uint8_t>(Environment::kOutdoor) || kind > static_cast<uint8_t>(TargetKind::kGps)) {
     return ConfigStatus::kBadValue;
   }
-  BoardConfig c;
+  BoardConfig c = util::flash_default<BoardConfig>();
   c.mode = static_cast<link::Mode>(mode);
   c.observer = static_cast<link::ObserverKind>(observer);
   c.guidance = bit_variant(bits, 0x01u);
@@ -288,18 +306,7 @@ ConfigStatus decode_config(const uint8_t* buf, size_t len, BoardConfig* out) {
   return ConfigStatus::kOk;
 }
 
-const char* command_result_name(CommandResult result) {
-  switch (result) {
-    case CommandResult::kOk: return "ok";
-    case CommandResult::kEmpty: return "empty";
-    case CommandResult::kUnknownCommand: return "unknown_command";
-    case CommandResult::kBadArgument: return "bad_argument";
-    case CommandResult::kMissingArgument: return "missing_argument";
-    case CommandResult::kTooManyArguments: return "too_many_arguments";
-    case CommandResult::kOutOfRange: return "out_of_range";
-  }
-  return "unknown";
-}
+ROVER_NAME_FUNCTIONS(command_result_name, CommandResult, ROVER_COMMAND_RESULT_NAMES, "unknown")
 
 CommandResult apply_command(const char* line, size_t len, BoardConfig* config) {
   if (line == nullptr || config == nullptr) return CommandResult::kEmpty;
@@ -317,23 +324,10 @@ CommandResult apply_command(const char* line, BoardConfig* config) {
   return apply_command(line, line == nullptr ? 0 : strlen(line), config);
 }
 
-const char* mode_name(link::Mode mode) { return mode == link::Mode::kLine ? "line" : "target"; }
-
-const char* observer_name(link::ObserverKind observer) {
-  switch (observer) {
-    case link::ObserverKind::kDeadReckoning: return "dead_reckoning";
-    case link::ObserverKind::kKalman: return "kalman";
-    case link::ObserverKind::kEkf: return "ekf";
-    case link::ObserverKind::kLocator: return "locator";
-  }
-  return "unknown";
-}
-
-const char* variant_name(Variant variant) { return variant == Variant::kSeed ? "seed" : "default"; }
-
-const char* environment_name(Environment environment) {
-  return environment == Environment::kOutdoor ? "outdoor" : "indoor";
-}
+ROVER_NAME_FUNCTIONS(mode_name, link::Mode, ROVER_MODE_NAMES, "target")
+ROVER_NAME_FUNCTIONS(observer_name, link::ObserverKind, ROVER_OBSERVER_NAMES, "unknown")
+ROVER_NAME_FUNCTIONS(variant_name, Variant, ROVER_VARIANT_NAMES, "default")
+ROVER_NAME_FUNCTIONS(environment_name, Environment, ROVER_ENVIRONMENT_NAMES, "indoor")
 
 }  // namespace app
 }  // namespace rover

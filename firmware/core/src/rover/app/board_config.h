@@ -89,6 +89,8 @@ enum class ConfigStatus : uint8_t {
 
 /// Short lower-case name ("ok", "bad_crc", ...).
 const char* config_status_name(ConfigStatus status);
+/// The same name in flash on the AVR (rover/util/flash.h; e.g. the HAL prints it as an F() string).
+const char* config_status_name_flash(ConfigStatus status);
 
 /// Write the image into buf; returns kConfigSize, or 0 when capacity is too small or the config
 /// is not config_valid().
@@ -119,6 +121,8 @@ enum class CommandResult : uint8_t {
 
 /// Short lower-case name ("ok", "unknown_command", ...) for the serial reply.
 const char* command_result_name(CommandResult result);
+/// The same name in flash on the AVR.
+const char* command_result_name_flash(CommandResult result);
 
 /// Parse one command line of len characters (need not be NUL-terminated) and apply it to *config.
 /// *config changes only on kOk.
@@ -131,6 +135,11 @@ const char* mode_name(link::Mode mode);
 const char* observer_name(link::ObserverKind observer);
 const char* variant_name(Variant variant);
 const char* environment_name(Environment environment);
+/// The same names in flash on the AVR (equal to the above on the host).
+const char* mode_name_flash(link::Mode mode);
+const char* observer_name_flash(link::ObserverKind observer);
+const char* variant_name_flash(Variant variant);
+const char* environment_name_flash(Environment environment);
 
 }  // namespace app
 }  // namespace rover

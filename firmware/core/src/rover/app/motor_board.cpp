@@ -6,6 +6,7 @@
 
 #include "rover/log/fixed_text.h"
 #include "rover/math/angle.h"
+#include "rover/util/flash.h"
 #include "rover/util/quantize.h"
 #include "rover/util/scalar.h"
 
@@ -46,14 +47,15 @@ MotorSide to_side(const control::SideCommand& c) {
   return s;
 }
 
+// In flash (ROVER_PSTR), like every string format_lcd writes.
 const char* observer_tag(link::ObserverKind o) {
   switch (o) {
-    case link::ObserverKind::kDeadReckoning: return "DR";
-    case link::ObserverKind::kKalman: return "KF";
-    case link::ObserverKind::kEkf: return "EKF";
-    case link::ObserverKind::kLocator: return "LOC";
+    case link::ObserverKind::kDeadReckoning: return ROVER_PSTR("DR");
+    case link::ObserverKind::kKalman: return ROVER_PSTR("KF");
+    case link::ObserverKind::kEkf: return ROVER_PSTR("EKF");
+    case link::ObserverKind::kLocator: return ROVER_PSTR("LOC");
   }
-  return "?";
+  return ROVER_PSTR("?");
 }
 
 /// Pad with spaces to exactly kLcdColumns characters (the LCD keeps old characters otherwise).
@@ -63,7 +65,15 @@ void pad_line(char* line) {
   line[kLcdColumns] = '\0';
 }
 
-int32_t fixed(float value, float scale) { return util::round_to_i32(value * scale); }
+int32_t fixed(float value, float scale) {
+  // util::round_to_i32's saturation, with lroundf for the rounding itself: the LCD refresh falls
+  // in a control step every 250 ms and the float add + convert cost ~50 us per value on the AVR.
+  const float x = value * scale;
+  if (!(x == x)) return 0;
+  if (x >= 2147483648.0f) return INT32_MAX;
+  if (x <= -2147483648.0f) return INT32_MIN;
+  return static_cast<int32_t>(lroundf(x));
+}
 
 }  // namespace
 
@@ -88,19 +98,30 @@ const char* guidance_state_name(link::Mode mode, uint8_t guidance_state) {
              : "?";
 }
 
+const char* guidance_state_name_flash(link::Mode mode, uint8_t guidance_state) {
+  if (mode == link::Mode::kTarget) {
+    return guidance_state <= static_cast<uint8_t>(guidance::FieldMode::kReached)
+               ? guidance::field_mode_name_flash(static_cast<guidance::FieldMode>(guidance_state))
+               : ROVER_PSTR("?");
+  }
+  return guidance_state < guidance::kLineStateCount
+             ? guidance::line_state_name_flash(static_cast<guidance::LineState>(guidance_state))
+             : ROVER_PSTR("?");
+}
+
 void format_lcd(const link::StatusFrame& s, uint8_t line_code, char* line1, char* line2) {
   {
     log::TextWriter w(line1, kLcdColumns + 1u);
-    w.put_str(s.mode == link::Mode::kLine ? "LIN " : "TGT ");
-    w.put_str(observer_tag(s.observer));
+    w.put_flash_str(s.mode == link::Mode::kLine ? ROVER_PSTR("LIN ") : ROVER_PSTR("TGT "));
+    w.put_flash_str(observer_tag(s.observer));
     w.put_char(' ');
-    w.put_str(s.failsafe ? "FAILSAFE" : guidance_state_name(s.mode, s.guidance_state));
+    w.put_flash_str(s.failsafe ? ROVER_PSTR("FAILSAFE") : guidance_state_name_flash(s.mode, s.guidance_state));
   }
   pad_line(line1);
   {
     log::TextWriter w(line2, kLcdColumns + 1u);
     if (s.mode == link::Mode::kLine) {
-      w.put_str("IR ");
+      w.put_flash_str(ROVER_PSTR("IR "));
       w.put_char((line_code & 4u) != 0 ? '1' : '0');
       w.put_char((line_code & 2u) != 0 ? '1' : '0');
       w.put_char((line_code & 1u) != 0 ? '1' : '0');
@@ -111,7 +132,7 @@ void format_lcd(const link::StatusFrame& s, uint8_t line_code, char* line1, char
     w.put_fixed(fixed(s.y_m, 10.0f), 1);
     if (s.mode == link::Mode::kTarget) {
       const float d = sqrtf(util::square(s.target_x_m - s.x_m) + util::square(s.target_y_m - s.y_m));
-      w.put_str(" d");
+      w.put_flash_str(ROVER_PSTR(" d"));
       w.put_fixed(fixed(d, 100.0f), 2);
     }
   }
@@ -120,6 +141,11 @@ void format_lcd(const link::StatusFrame& s, uint8_t line_code, char* line1, char
 
 MotorBoard::MotorBoard(const BoardConfig& config, const MotorBoardParams& params)
     : _config(config), _params(params), _dist_per_edge_m(sensing::distance_per_edge_m(params.encoder)) {
+  for (uint8_t k = 0; k < sensing::kSonarCount; ++k) {
+    const float a = _params.sonars.mount(static_cast<sensing::SonarId>(k)).yaw_rad;
+    _sonar_cos[k] = cosf(a);
+    _sonar_sin[k] = sinf(a);
+  }
   configure(config);
 }
 
@@ -141,6 +167,8 @@ void MotorBoard::configure(const BoardConfig& config) {
   _have_prev = false;
   _acc_left_m = _acc_right_m = _acc_yaw_rad = _acc_dt_s = 0.0f;
   _acc_frames = 0;
+  _gps_pending = false;
+  _compass_pending = false;
   _guidance_state = 0;
   _control = control::CascadeOutput();
   // A new run waits for fresh frames before it drives.
@@ -192,12 +220,45 @@ void MotorBoard::observer_heading(const link::SensorFrame& f) {
     case link::ObserverKind::kKalman: _kf.update_heading(f.yaw_rad); return;
     case link::ObserverKind::kEkf:
       // The EKF fuses the compass itself (MODEL.md section 12); its heading input is the gyro.
-      if (f.compass_valid) _ekf.update_heading(f.compass_yaw_rad);
+      // The compass update (and the prediction's covariance propagation, which it needs) comes
+      // after this frame's control step, in the next ticks: ~1.5 ms out of the step on the AVR.
+      // The filter's sequence of operations and values are unchanged; the control step sees the
+      // pose before this frame's compass correction (a gain of ~0.01 on a heading innovation).
+      if (f.compass_valid) {
+        _pending_compass_yaw_rad = f.compass_yaw_rad;
+        _compass_pending = true;
+      }
       return;
     case link::ObserverKind::kLocator: _locator.update_heading(f.yaw_rad); return;
     case link::ObserverKind::kDeadReckoning: break;
   }
   _dr.update_heading(f.yaw_rad);
+}
+
+bool MotorBoard::deferred_pending() const { return _ekf.unsettled() || _compass_pending || _gps_pending; }
+
+bool MotorBoard::deferred_step() {
+  // In the order the original step did them: the prediction's covariance, the compass, the fix.
+  if (_ekf.unsettled()) {
+    _ekf.settle();
+    return true;
+  }
+  if (_compass_pending) {
+    _compass_pending = false;
+    _ekf.update_heading(_pending_compass_yaw_rad);
+    return true;
+  }
+  if (_gps_pending) {
+    _gps_pending = false;
+    on_gps_frame(_pending_gps);
+    return true;
+  }
+  return false;
+}
+
+void MotorBoard::finish_deferred() {
+  while (deferred_step()) {
+  }
 }
 
 bool MotorBoard::observer_gps(float x_m, float y_m, float sigma_m) {
@@ -216,6 +277,9 @@ const MotorOutputs& MotorBoard::tick(uint32_t now_us, const MotorInputs& in) {
   _out.lcd_fresh = false;
   _out.control_ran = false;
   _clock.advance(now_us);
+  // Work moved out of the last control step, one piece per tick without frames (the loop runs at
+  // ~1 kHz, frames come every 20 ms); a frame finishes it first, so the order never changes.
+  if (in.frame_count == 0) deferred_step();
 
   const uint8_t n = in.frame_count < MotorInputs::kMaxFrames ? in.frame_count : MotorInputs::kMaxFrames;
   for (uint8_t i = 0; i < n; ++i) handle_frame(now_us, in.frames[i].bytes, in.frames[i].size);
@@ -254,13 +318,25 @@ void MotorBoard::handle_frame(uint32_t now_us, const uint8_t* bytes, uint16_t si
     link::GpsFrame g;
     const link::DecodeStatus st = link::decode_gps_frame(bytes, size, &g);
     _link.record(st, g.seq);
-    if (st == link::DecodeStatus::kOk && !duplicate) on_gps_frame(g);
+    if (st == link::DecodeStatus::kOk && !duplicate) {
+      // A fix that arrives after this tick's control step (or behind deferred work) waits for a
+      // later tick: the observer sees the same sequence of updates (the next prediction comes
+      // with the next sensor frame) and no tick carries both the control step and the GPS update.
+      if (_out.control_ran || deferred_pending()) {
+        if (_gps_pending) finish_deferred();  // two fixes queued: keep their order
+        _pending_gps = g;
+        _gps_pending = true;
+      } else {
+        on_gps_frame(g);
+      }
+    }
   } else {
     _link.record(link::DecodeStatus::kBadType, 0);  // e.g. our own status frame echoed back
   }
 }
 
 void MotorBoard::on_sensor_frame(uint32_t now_us, const link::SensorFrame& f) {
+  finish_deferred();  // the previous frame's observer updates come before this frame's
   _have_valid = true;
   _last_valid_us = now_us;
   if (_valid_run < 255u) ++_valid_run;
@@ -362,16 +438,21 @@ control::CascadeSetpoint MotorBoard::target_guidance(uint32_t now_us, const link
   const float ranges[sensing::kSonarCount] = {f.sonar_left_m, f.sonar_middle_m, f.sonar_right_m};
   const link::SonarStatus status[sensing::kSonarCount] = {f.sonar_left_status, f.sonar_middle_status,
                                                           f.sonar_right_status};
+  // sensing::sonar_world_point() with the yaw's cos/sin once per step for the echoes and the
+  // guidance, and the mounts' from the constructor: it makes 12 transcendental calls for three
+  // echoes (~1.3 ms on the AVR). Echo = p + R(yaw) (mount offset + range (cos, sin)(mount yaw)).
+  const float c = cosf(pose_now.yaw_rad), s = sinf(pose_now.yaw_rad);
   guidance::ObstaclePoint points[sensing::kSonarCount];
   uint8_t n = 0;
   for (uint8_t k = 0; k < sensing::kSonarCount; ++k) {
     if (status[k] != link::SonarStatus::kOk) continue;
-    const sensing::SonarId id = static_cast<sensing::SonarId>(k);
-    points[n].position_m = sensing::sonar_world_point(_params.sonars, id, p.x, p.y, pose_now.yaw_rad, ranges[k]);
-    points[n].bearing_rad = _params.sonars.mount(id).yaw_rad;
+    const sensing::SonarMount& mount = _params.sonars.mount(static_cast<sensing::SonarId>(k));
+    const float bx = mount.x_m + ranges[k] * _sonar_cos[k], by = mount.y_m + ranges[k] * _sonar_sin[k];
+    points[n].position_m = math::Vec2(p.x + (c * bx - s * by), p.y + (s * bx + c * by));
+    points[n].bearing_rad = mount.yaw_rad;
     ++n;
   }
-  const guidance::FieldCommand cmd = _field.update(p, pose_now.yaw_rad, _target, points, n, now_us);
+  const guidance::FieldCommand cmd = _field.update(p, pose_now.yaw_rad, c, s, _target, points, n, now_us);
   if (cmd.escape_started) _out.events.escape_started = true;
   if (cmd.reached) _out.events.target_reached = true;
   _guidance_state = static_cast<uint8_t>(cmd.mode);

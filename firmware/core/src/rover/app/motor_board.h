@@ -129,6 +129,8 @@ void format_lcd(const link::StatusFrame& status, uint8_t line_code, char* line1,
 
 /// Name of a guidance state for a mode, as status.guidance_state encodes it ("attract", ...).
 const char* guidance_state_name(link::Mode mode, uint8_t guidance_state);
+/// The same name in flash on the AVR (rover/util/flash.h; equal to guidance_state_name on the host).
+const char* guidance_state_name_flash(link::Mode mode, uint8_t guidance_state);
 
 /// RAM budget of one MotorBoard on the ATmega2560 (8 KB shared with the stack, Wire, Serial, LCD):
 /// motor_board.cpp static_asserts it when compiled by avr-g++. Measured (avr-g++ 5.4 -Os): 1884 bytes,
@@ -202,11 +204,19 @@ class MotorBoard {
   void observer_reset(const estimation::Pose& pose);
   void observer_predict(float v_m_s, float yaw_rate_rad_s, float dt_s);
   void observer_heading(const link::SensorFrame& f);
+  /// Observer work deferred past a control step (EKF covariance, compass, GPS fix) is waiting.
+  bool deferred_pending() const;
+  /// Do the next piece of deferred work; false when there was none.
+  bool deferred_step();
+  void finish_deferred();
   bool observer_gps(float x_m, float y_m, float sigma_m);
 
   BoardConfig _config;
   MotorBoardParams _params;
   float _dist_per_edge_m{0.0f};
+  /// cos / sin of each sonar's beam axis (params.sonars), for target_guidance().
+  float _sonar_cos[sensing::kSonarCount]{};
+  float _sonar_sin[sensing::kSonarCount]{};
 
   estimation::DeadReckoning _dr;
   estimation::KalmanXy _kf;
@@ -248,6 +258,12 @@ class MotorBoard {
   uint32_t _next_lcd_us{0};
   uint32_t _control_steps{0};
   uint32_t _gps_used{0};
+  /// Observer updates deferred past the control step (see observer_heading()): a GPS fix and the
+  /// EKF's compass reading, applied by deferred_step() in the next ticks.
+  link::GpsFrame _pending_gps{};
+  bool _gps_pending{false};
+  float _pending_compass_yaw_rad{0.0f};
+  bool _compass_pending{false};
 };
 
 }  // namespace app

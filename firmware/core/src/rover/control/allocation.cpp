@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "rover/control/allocation.h"
 
+#include "rover/util/float_bits.h"
 #include "rover/util/scalar.h"
 
 namespace rover {
@@ -9,11 +10,11 @@ namespace control {
 WheelSpeeds Allocator::allocate(float speed_m_s, float yaw_rate_rad_s) const {
   WheelSpeeds out;
   const AllocationParams& p = _params;
-  if (!util::is_finite(speed_m_s) || !util::is_finite(yaw_rate_rad_s) || !(p.wheel_radius_m > 0.0f)) {
+  if (!util::is_finite_bits(speed_m_s) || !util::is_finite_bits(yaw_rate_rad_s) || !(p.wheel_radius_m > 0.0f)) {
     out.limited = true;  // refuse garbage: stand still
     return out;
   }
-  const float turn_gain = p.alpha * p.track_m / (2.0f * p.wheel_radius_m);  // (rad/s wheel) per (rad/s yaw)
+  const float turn_gain = _turn_gain;  // (rad/s wheel) per (rad/s yaw)
   float mean = speed_m_s / p.wheel_radius_m;
   float half_diff = turn_gain * yaw_rate_rad_s;  // right minus left, halved (default sign)
 

@@ -41,7 +41,8 @@ struct WheelSpeeds {
 /// Skid-steer allocation and its forward kinematics.
 class Allocator {
  public:
-  explicit Allocator(const AllocationParams& params = AllocationParams()) : _params(params) {}
+  explicit Allocator(const AllocationParams& params = AllocationParams())
+      : _params(params), _turn_gain(turn_gain(params)) {}
 
   /// Wheel speeds for body speed v [m/s] and CCW yaw rate [rad/s]. Over the limit the speed is reduced
   /// first (keeping the turn); only if v = 0 is not enough is the turn scaled down too.
@@ -52,10 +53,17 @@ class Allocator {
   float yaw_rate_rad_s(float left_rad_s, float right_rad_s) const;
 
   const AllocationParams& params() const { return _params; }
-  void set_params(const AllocationParams& params) { _params = params; }
+  void set_params(const AllocationParams& params) {
+    _params = params;
+    _turn_gain = turn_gain(params);
+  }
 
  private:
+  /// alpha B / (2 r): wheel rad/s per yaw rad/s (kept: a division per step on the AVR).
+  static float turn_gain(const AllocationParams& p) { return p.alpha * p.track_m / (2.0f * p.wheel_radius_m); }
+
   AllocationParams _params;
+  float _turn_gain{0.0f};
 };
 
 }  // namespace control

@@ -2,6 +2,7 @@
 #include "rover/control/cascade.h"
 
 #include "rover/math/angle.h"
+#include "rover/util/float_bits.h"
 #include "rover/util/scalar.h"
 
 namespace rover {
@@ -76,7 +77,8 @@ Cascade::Cascade(const CascadeParams& params)
       _pwm_map(params.pwm_map),
       _heading(params.heading),
       _left(params.wheel),
-      _right(params.wheel) {}
+      _right(params.wheel),
+      _loss_rad_s(loss_rad_s(params)) {}
 
 void Cascade::set_params(const CascadeParams& params) {
   _params = params;
@@ -85,6 +87,7 @@ void Cascade::set_params(const CascadeParams& params) {
   _heading.set_params(params.heading);
   _left.set_params(params.wheel);
   _right.set_params(params.wheel);
+  _loss_rad_s = loss_rad_s(params);
 }
 
 void Cascade::reset() {
@@ -93,17 +96,19 @@ void Cascade::reset() {
   _right.reset();
 }
 
+float Cascade::loss_rad_s(const CascadeParams& p) {
+  // Steady state of n_m (k_tau V - b_m w) = r f: the loss speed r f/(n_m b_m) is added back.
+  return p.motors_per_side * p.motor_damping_nm_s_rad > 0.0f
+             ? p.allocation.wheel_radius_m * p.rolling_resistance_n / (p.motors_per_side * p.motor_damping_nm_s_rad)
+             : 0.0f;
+}
+
 float Cascade::feedforward_pwm(float wheel_speed_rad_s) const {
   const CascadeParams& p = _params;
-  if (!util::is_finite(wheel_speed_rad_s) || !(p.k_omega_rad_s_v > 0.0f)) return 0.0f;
+  if (!util::is_finite_bits(wheel_speed_rad_s) || !(p.k_omega_rad_s_v > 0.0f)) return 0.0f;
   const float mag = util::abs_of(wheel_speed_rad_s);
   if (mag < p.stop_wheel_speed_rad_s) return 0.0f;
-  // Steady state of n_m (k_tau V - b_m w) = r f: the loss speed r f/(n_m b_m) is added back.
-  const float loss_rad_s = p.motors_per_side * p.motor_damping_nm_s_rad > 0.0f
-                               ? p.allocation.wheel_radius_m * p.rolling_resistance_n /
-                                     (p.motors_per_side * p.motor_damping_nm_s_rad)
-                               : 0.0f;
-  const float volts = (mag + loss_rad_s) / p.k_omega_rad_s_v;
+  const float volts = (mag + _loss_rad_s) / p.k_omega_rad_s_v;
   return util::sign_of(wheel_speed_rad_s) * _pwm_map.pwm_for_voltage(volts);
 }
 
@@ -132,10 +137,10 @@ SideCommand Cascade::side_step(Pid* pid, float wheel_cmd_rad_s, float wheel_meas
 
 CascadeOutput Cascade::update(const CascadeSetpoint& sp, const CascadeMeasurement& m, float dt_s) {
   CascadeOutput out;
-  const bool inputs_ok = dt_s > 0.0f && util::is_finite(dt_s) && util::is_finite(sp.speed_m_s) &&
-                         util::is_finite(sp.heading_rad) && util::is_finite(sp.yaw_rate_rad_s) &&
-                         util::is_finite(m.yaw_rad) && util::is_finite(m.yaw_rate_rad_s) &&
-                         util::is_finite(m.wheel_left_rad_s) && util::is_finite(m.wheel_right_rad_s);
+  const bool inputs_ok = dt_s > 0.0f && util::is_finite_bits(dt_s) && util::is_finite_bits(sp.speed_m_s) &&
+                         util::is_finite_bits(sp.heading_rad) && util::is_finite_bits(sp.yaw_rate_rad_s) &&
+                         util::is_finite_bits(m.yaw_rad) && util::is_finite_bits(m.yaw_rate_rad_s) &&
+                         util::is_finite_bits(m.wheel_left_rad_s) && util::is_finite_bits(m.wheel_right_rad_s);
   if (!inputs_ok || sp.mode == CascadeMode::kStop ||
       (sp.mode != CascadeMode::kHeading && sp.mode != CascadeMode::kYawRate)) {
     reset();

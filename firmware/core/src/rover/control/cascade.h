@@ -125,6 +125,8 @@ class Cascade {
 
  private:
   SideCommand side_step(Pid* pid, float wheel_cmd_rad_s, float wheel_meas_rad_s, float dt_s);
+  /// Wheel speed lost to rolling resistance, r f / (n_m b_m) [rad/s] (0 without damping).
+  static float loss_rad_s(const CascadeParams& p);
 
   CascadeParams _params;
   Allocator _allocator;
@@ -132,6 +134,8 @@ class Cascade {
   Pid _heading;
   Pid _left;
   Pid _right;
+  /// loss_rad_s(_params), kept because the feed-forward runs twice per step (a division each).
+  float _loss_rad_s{0.0f};
 };
 
 }  // namespace control

@@ -1,14 +1,18 @@
 // SPDX-License-Identifier: MIT
 #include "rover/control/pid.h"
 
+#include "rover/util/float_bits.h"
 #include "rover/util/scalar.h"
 
 namespace rover {
 namespace control {
 
 float Pid::update(float setpoint, float measurement, float dt_s, float feedforward) {
-  if (!(dt_s > 0.0f) || !util::is_finite(setpoint) || !util::is_finite(measurement)) return _output;
-  const float rate = _has_prev_measurement ? (measurement - _prev_measurement) / dt_s : 0.0f;
+  if (!(dt_s > 0.0f) || !util::is_finite_bits(setpoint) || !util::is_finite_bits(measurement)) return _output;
+  // The measurement's rate feeds only the derivative term (and its filter): without them (the wheel
+  // PI) the division is skipped, ~30 us per wheel and step on the AVR.
+  const bool rate_used = !_params.derivative_on_error && (_params.kd != 0.0f || _params.derivative_filter_s > 0.0f);
+  const float rate = rate_used && _has_prev_measurement ? (measurement - _prev_measurement) / dt_s : 0.0f;
   _prev_measurement = measurement;
   _has_prev_measurement = true;
   return update_error(setpoint - measurement, rate, dt_s, feedforward);
@@ -16,13 +20,13 @@ float Pid::update(float setpoint, float measurement, float dt_s, float feedforwa
 
 float Pid::update_with_rate(float setpoint, float measurement, float measurement_rate, float dt_s,
                             float feedforward) {
-  if (!util::is_finite(setpoint) || !util::is_finite(measurement)) return _output;
+  if (!util::is_finite_bits(setpoint) || !util::is_finite_bits(measurement)) return _output;
   return update_error(setpoint - measurement, measurement_rate, dt_s, feedforward);
 }
 
 float Pid::update_error(float error, float measurement_rate, float dt_s, float feedforward) {
-  if (!(dt_s > 0.0f) || !util::is_finite(error) || !util::is_finite(measurement_rate) ||
-      !util::is_finite(feedforward) || !util::is_finite(dt_s)) {
+  if (!(dt_s > 0.0f) || !util::is_finite_bits(error) || !util::is_finite_bits(measurement_rate) ||
+      !util::is_finite_bits(feedforward) || !util::is_finite_bits(dt_s)) {
     return _output;
   }
   const PidParams& p = _params;
@@ -72,7 +76,7 @@ void Pid::reset() {
 }
 
 void Pid::set_integral(float integral) {
-  if (!util::is_finite(integral)) return;
+  if (!util::is_finite_bits(integral)) return;
   _integral = util::clamp(integral, _params.integral_min, _params.integral_max);
 }
 

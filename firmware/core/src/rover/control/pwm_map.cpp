@@ -7,15 +7,16 @@ namespace rover {
 namespace control {
 
 namespace {
-float table_pwm(const PwmMapParams& p, uint8_t i) {
-  const float step = (PwmMap::kPwmMax - p.dead_band_pwm) / static_cast<float>(PwmMap::kTableSize - 1);
-  return p.dead_band_pwm + step * static_cast<float>(i);
-}
+// kTableSize - 1 = 32 steps: multiplying by 1/32 is exact, and a float division costs ~30 us on the AVR.
+static_assert(PwmMap::kTableSize == 33, "the step reciprocal below is exact only for a power of two");
+constexpr float kInvSteps = 1.0f / 32.0f;
+
+float table_step(const PwmMapParams& p) { return (PwmMap::kPwmMax - p.dead_band_pwm) * kInvSteps; }
 }  // namespace
 
-PwmMap::PwmMap(const PwmMapParams& params) : _params(params) {
+PwmMap::PwmMap(const PwmMapParams& params) : _params(params), _step(table_step(params)) {
   for (uint8_t i = 0; i < kTableSize; ++i) {
-    const float u = table_pwm(_params, i);
+    const float u = table_pwm(i);
     const PwmMapParams& p = _params;
     _volt[i] = (((p.c4 * u + p.c3) * u + p.c2) * u + p.c1) * u + p.c0;
   }
@@ -38,7 +39,7 @@ float PwmMap::pwm_for_voltage(float v) const {
     if (_volt[mid] <= v) lo = mid; else hi = mid;
   }
   const float frac = (v - _volt[lo]) / (_volt[hi] - _volt[lo]);
-  const float u_lo = table_pwm(_params, lo), u_hi = table_pwm(_params, hi);
+  const float u_lo = table_pwm(lo), u_hi = table_pwm(hi);
   return u_lo + frac * (u_hi - u_lo);
 }
 

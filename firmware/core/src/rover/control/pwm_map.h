@@ -37,7 +37,11 @@ class PwmMap {
   const PwmMapParams& params() const { return _params; }
 
  private:
+  /// PWM of table entry i: dead band + i steps.
+  float table_pwm(uint8_t i) const { return _params.dead_band_pwm + _step * static_cast<float>(i); }
+
   PwmMapParams _params;
+  float _step;  // PWM between table entries
   float _volt[kTableSize];  // voltage at evenly spaced PWM from dead band to 255
 };
 

@@ -80,7 +80,15 @@ class Ekf {
   void reset(const Pose& pose, float sigma_m = 0.0f, float sigma_yaw_rad = 0.0f);
   Pose pose() const;
   /// State covariance Gamma, order (x [m], y [m], phi [rad]).
-  const math::Mat3& covariance() const { return _gamma; }
+  const math::Mat3& covariance() const {
+    settle();
+    return _gamma;
+  }
+  /// Propagate the covariance of the last predict() now, if not done yet (updates and covariance()
+  /// do it on demand): lets a caller move that work out of a time-critical step. Same values.
+  void settle() const;
+  /// True while the last predict()'s covariance propagation is still to be done.
+  bool unsettled() const { return _pending.active; }
   /// Squared Mahalanobis distance of the last innovation (accepted or not).
   float last_innovation_chi2() const { return _last_chi2; }
   const ObserverStatus& status() const { return _status; }
@@ -91,9 +99,20 @@ class Ekf {
   UpdateResult update_rows(const uint8_t* idx, const float* y, const float* var);
   void count(uint8_t rows, UpdateResult result);
 
+  /// Linearisation of a predict() whose covariance propagation is outstanding.
+  struct Pending {
+    float t{0.0f};   ///< dt [s]
+    float tv{0.0f};  ///< dt v [m]
+    float c{1.0f};   ///< cos, sin of the mid-step heading
+    float s{0.0f};
+    bool active{false};
+  };
+
   Params _params;
   math::ColVec3 _x{};
-  math::Mat3 _gamma{};
+  // Mutable: settle() is the lazy completion of predict(), also reached through covariance().
+  mutable math::Mat3 _gamma{};
+  mutable Pending _pending{};
   float _last_chi2{0.0f};
   RejectionRun _gps_run;
   RejectionRun _yaw_run;

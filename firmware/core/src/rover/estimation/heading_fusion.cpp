@@ -3,6 +3,7 @@
 
 #include <math.h>
 
+#include "rover/util/flash.h"
 #include "rover/util/scalar.h"
 
 namespace rover {
@@ -11,7 +12,7 @@ namespace estimation {
 using math::wrap_angle_rad;
 
 HeadingFusion::Params HeadingFusion::seed_params() {
-  Params p;
+  Params p = util::flash_default<Params>();
   p.variant = Variant::kSeed;
   p.gyro_deadband_rad_s = math::deg_to_rad(1.0f);
   p.gate_rad = math::deg_to_rad(15.0f);

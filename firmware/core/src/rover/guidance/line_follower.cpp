@@ -2,6 +2,7 @@
 #include "rover/guidance/line_follower.h"
 
 #include "rover/math/angle.h"
+#include "rover/util/flash.h"
 #include "rover/util/scalar.h"
 
 namespace rover {
@@ -27,8 +28,9 @@ constexpr uint8_t kOuter = kLineLeft | kLineRight;  // mask ignoring the middle 
 constexpr uint8_t kXLeft = kLineLeft;    // (1,x,0) with mask kOuter
 constexpr uint8_t kXRight = kLineRight;  // (0,x,1) with mask kOuter
 
-// MODEL.md 14, in evaluation order (first match wins).
-const LineTransition kDefaultTable[] = {
+// MODEL.md 14, in evaluation order (first match wins). Both tables are in flash on the AVR: rows
+// are read with util::flash_read.
+const LineTransition kDefaultTable[] ROVER_PROGMEM = {
     // 0: (0,1,0) -> straight.
     {kTracking | kSearching, kLineMiddle, kAll3, 0, kAny, 0, 0, LineState::kStraight, false},
     // 1: (1,0,0), (1,1,0) -> slight left.
@@ -80,7 +82,7 @@ const LineTransition kDefaultTable[] = {
 // Seed Table 6 (IV.B version). Its "go backward and rotate 90 degrees" (right only) is a manoeuvre:
 // its two steps come first, then the table's rows in the table's order, which apply in every state
 // (the seed had nothing that ignored (1,1,1) while turning).
-const LineTransition kSeedTable[] = {
+const LineTransition kSeedTable[] ROVER_PROGMEM = {
     // 0-1: the manoeuvre: backed up -> rotate; rotated 90 degrees -> drive on.
     {bit(LineState::kReverseRight), 0, kAny, 0, kAny, kLineCondReverseDone, kLineCondReverseDone,
      LineState::kPivotRight, false},
@@ -132,24 +134,21 @@ bool turns_left(LineState s) {
 
 }  // namespace
 
-const char* line_state_name(LineState state) {
-  switch (state) {
-    case LineState::kStraight: return "straight";
-    case LineState::kSlightLeft: return "slight_left";
-    case LineState::kSlightRight: return "slight_right";
-    case LineState::kCrossing: return "crossing";
-    case LineState::kFork: return "fork";
-    case LineState::kReverseLeft: return "reverse_left";
-    case LineState::kReverseRight: return "reverse_right";
-    case LineState::kPivotLeft: return "pivot_left";
-    case LineState::kPivotRight: return "pivot_right";
-    case LineState::kSearchLeft: return "search_left";
-    case LineState::kSearchRight: return "search_right";
-    case LineState::kEnd: return "end";
-    case LineState::kLost: return "lost";
-  }
-  return "?";
-}
+#define ROVER_LINE_STATE_NAMES(X)              \
+  X(LineState::kStraight, "straight")          \
+  X(LineState::kSlightLeft, "slight_left")     \
+  X(LineState::kSlightRight, "slight_right")   \
+  X(LineState::kCrossing, "crossing")          \
+  X(LineState::kFork, "fork")                  \
+  X(LineState::kReverseLeft, "reverse_left")   \
+  X(LineState::kReverseRight, "reverse_right") \
+  X(LineState::kPivotLeft, "pivot_left")       \
+  X(LineState::kPivotRight, "pivot_right")     \
+  X(LineState::kSearchLeft, "search_left")     \
+  X(LineState::kSearchRight, "search_right")   \
+  X(LineState::kEnd, "end")                    \
+  X(LineState::kLost, "lost")
+ROVER_NAME_FUNCTIONS(line_state_name, LineState, ROVER_LINE_STATE_NAMES, "?")
 
 const LineTransition* line_table(LineVariant variant, uint8_t* count) {
   if (variant == LineVariant::kSeed) {
@@ -165,12 +164,13 @@ uint8_t line_match(LineVariant variant, LineState state, uint8_t now_bits, uint8
   uint8_t n = 0;
   const LineTransition* table = line_table(variant, &n);
   const uint16_t s = bit(state);
+  // Field by field from flash, so that a row stops costing reads at its first mismatch.
   for (uint8_t i = 0; i < n; ++i) {
-    const LineTransition& r = table[i];
-    if ((r.from_mask & s) == 0) continue;
-    if ((now_bits & r.now_mask) != r.now_value) continue;
-    if ((prev_bits & r.prev_mask) != r.prev_value) continue;
-    if ((conditions & r.cond_mask) != r.cond_value) continue;
+    const LineTransition* r = &table[i];
+    if ((util::flash_read(&r->from_mask) & s) == 0) continue;
+    if ((now_bits & util::flash_read(&r->now_mask)) != util::flash_read(&r->now_value)) continue;
+    if ((prev_bits & util::flash_read(&r->prev_mask)) != util::flash_read(&r->prev_value)) continue;
+    if ((conditions & util::flash_read(&r->cond_mask)) != util::flash_read(&r->cond_value)) continue;
     return i;
   }
   return kLineNoRow;
@@ -180,12 +180,12 @@ LineState line_transition(LineVariant variant, LineState state, uint8_t now_bits
                           uint8_t conditions, LineSide default_side) {
   const uint8_t row = line_match(variant, state, now_bits, prev_bits, conditions);
   if (row == kLineNoRow) return state;
-  const LineTransition& r = line_table(variant, nullptr)[row];
+  const LineTransition r = util::flash_read(&line_table(variant, nullptr)[row]);
   return (r.default_side && default_side == LineSide::kRight) ? mirrored(r.next) : r.next;
 }
 
 LineFollowerParams line_follower_params(LineVariant variant) {
-  LineFollowerParams p;
+  LineFollowerParams p = util::flash_default<LineFollowerParams>();
   p.variant = variant;
   if (variant == LineVariant::kSeed) p.default_side = LineSide::kRight;  // "only T-crossing with a right turn"
   return p;

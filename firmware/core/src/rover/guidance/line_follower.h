@@ -49,6 +49,8 @@ constexpr uint8_t kLineStateCount = 13;
 
 /// Name of a state for logs and plots ("straight", "slight_left", ...).
 const char* line_state_name(LineState state);
+/// The same name in flash on the AVR (rover/util/flash.h; equal to line_state_name on the host).
+const char* line_state_name_flash(LineState state);
 
 /// Condition bits for the transition table besides the line bits.
 constexpr uint8_t kLineCondCrossFlag = 1;    ///< flag X: a crossing was entered while aligned
@@ -75,7 +77,8 @@ struct LineTransition {
 /// Turn side.
 enum class LineSide : int8_t { kRight = -1, kLeft = 1 };
 
-/// The transition table of a variant; *count receives the number of rows.
+/// The transition table of a variant; *count receives the number of rows. On the AVR the rows are
+/// in flash: read them with util::flash_read (rover/util/flash.h).
 const LineTransition* line_table(LineVariant variant, uint8_t* count);
 
 /// No row matched (the state is kept).

@@ -4,6 +4,8 @@
 #include <float.h>
 
 #include "rover/math/angle.h"
+#include "rover/util/flash.h"
+#include "rover/util/float_bits.h"
 #include "rover/util/scalar.h"
 
 namespace rover {
@@ -17,31 +19,88 @@ float elapsed_s(uint32_t now_us, uint32_t since_us) {
   return static_cast<float>(now_us - since_us) * 1e-6f;  // unsigned difference survives the wrap
 }
 
-bool finite_vec(const Vec2& v) { return util::is_finite(v.x) && util::is_finite(v.y); }
+bool finite_vec(const Vec2& v) { return util::is_finite_bits(v.x) && util::is_finite_bits(v.y); }
 
 // Closer echoes than the HC-SR04's 2 cm are not real; clamping keeps the laws finite.
 constexpr float kMinObstacleDistanceM = 0.02f;
-// Points this far on the wrong side of the robot's axis still count as "ahead" when following [m].
-constexpr float kFollowSideToleranceM = 0.10f;
+constexpr float kInvMinObstacleDistance = 50.0f;  // 1 / kMinObstacleDistanceM [1/m]
+// Points this far on the wrong side of the robot's axis still count as "ahead" when following:
+// 0.10 m in the scan's mm * 2^14.
+constexpr int32_t kFollowSideToleranceQ = 1638400;
 // Weight of the push away from an echo ahead on the side not followed, at zero distance [-].
 constexpr float kOtherSidePush = 2.0f;
-// The three sonars cover +-45 deg (+-30 deg axes, 15 deg half-cones); beyond, only memory sees.
-constexpr float kSonarHalfFieldRad = 0.785398163f;
-constexpr float kTanSonarHalfField = 1.0f;
+// Arc back towards a lost boundary: 0.5 rad off the heading, as cos/sin constants.
+constexpr float kCosLostTurn = 0.877582562f;
+constexpr float kSinLostTurn = 0.479425539f;
+
+// Fixed point of the memory: lengths in mm, body-frame coordinates in mm * 2^14 (Q14 cos/sin).
+constexpr float kMmPerM = 1000.0f;
+constexpr float kMPerMm = 1e-3f;
+constexpr float kQ14 = 16384.0f;
+constexpr float kMPerQ = 1e-3f / 16384.0f;  // [m] per [mm * 2^14]
+// A robot farther than this from the origin has no memory (int32 mm with room to spare) [m].
+constexpr float kMaxWorldM = 1.0e6f;
+// The anchor jumps to the robot when the robot is this far from it on an axis [mm] ...
+constexpr int16_t kRebaseMm = 8000;
+// ... dropping points then farther than this from it (over 10 m from the robot: a memory of
+// 10 s does not reach that far at the robot's speeds) [mm]. Offsets robot - point stay in int16.
+constexpr int32_t kKeepMm = 20000;
+// Largest remembering range and scan radius those bounds leave (kKeepMm - kRebaseMm) [mm].
+constexpr float kMaxRangeMm = 12000.0f;
+
+/// Round half away from zero, for values known to be within +-1e9 (lroundf: ~5 us on the AVR,
+/// util::round_to_i32 with its range checks ~50 us).
+int32_t round_small(float x) { return static_cast<int32_t>(lroundf(x)); }
+
+/// A cosine or sine in Q14 (clamped to [-1, 1]).
+int16_t to_q14(float x) { return static_cast<int16_t>(round_small(util::clamp(x, -1.0f, 1.0f) * kQ14)); }
+
+/// A length [m] in mm * 2^14, clamped to [0, 2e9].
+int32_t to_q(float length_m) {
+  const float q = length_m * (kMmPerM * kQ14);
+  if (!(q > 0.0f)) return 0;
+  return q < 2.0e9f ? static_cast<int32_t>(q) : 2000000000;
+}
+
+/// A length [m] in whole mm, clamped to [-1, kMaxRangeMm] (-1: nothing is within it).
+int16_t to_range_mm(float length_m) {
+  const float mm = util::min_of(length_m * kMmPerM, kMaxRangeMm);
+  return mm >= 0.0f ? static_cast<int16_t>(mm) : static_cast<int16_t>(-1);
+}
+
+/// 16 x 16 -> 32 bit product.
+int32_t mul(int16_t a, int16_t b) { return static_cast<int32_t>(a) * b; }
+
+/// a - b for offsets whose difference fits int16 (kRebaseMm / kKeepMm bounds).
+int16_t sub16(int16_t a, int16_t b) { return static_cast<int16_t>(a - b); }
+
+bool within(int16_t v, int16_t limit) { return v <= limit && v >= -limit; }
+
+/// The robot-relative vector of a scanned point [m].
+Vec2 offset_m(int16_t dx_mm, int16_t dy_mm) {
+  return Vec2(static_cast<float>(dx_mm) * kMPerMm, static_cast<float>(dy_mm) * kMPerMm);
+}
+
+/// Distance of a scanned point [m].
+float distance_m(int32_t dd_mm2) { return sqrtf(static_cast<float>(dd_mm2)) * kMPerMm; }
+
+/// sin and cos of |t| <= 1 rad by their Taylor series to t^9 / t^10 (truncation below 3e-8, under
+/// float resolution): about 20 operations instead of two library calls (~0.22 ms on the AVR).
+void sin_cos_small(float t, float* s, float* c) {
+  const float t2 = t * t;
+  *s = t * (1.0f + t2 * (-1.0f / 6.0f + t2 * (1.0f / 120.0f + t2 * (-1.0f / 5040.0f + t2 * (1.0f / 362880.0f)))));
+  *c = 1.0f +
+       t2 * (-0.5f + t2 * (1.0f / 24.0f + t2 * (-1.0f / 720.0f + t2 * (1.0f / 40320.0f + t2 * (-1.0f / 3628800.0f)))));
+}
 
 }  // namespace
 
-const char* field_mode_name(FieldMode mode) {
-  switch (mode) {
-    case FieldMode::kAttract: return "attract";
-    case FieldMode::kEscape: return "escape";
-    case FieldMode::kReached: return "reached";
-  }
-  return "?";
-}
+#define ROVER_FIELD_MODE_NAMES(X) \
+  X(FieldMode::kAttract, "attract") X(FieldMode::kEscape, "escape") X(FieldMode::kReached, "reached")
+ROVER_NAME_FUNCTIONS(field_mode_name, FieldMode, ROVER_FIELD_MODE_NAMES, "?")
 
 PotentialFieldParams potential_field_params(FieldVariant variant) {
-  PotentialFieldParams p;
+  PotentialFieldParams p = util::flash_default<PotentialFieldParams>();
   p.variant = variant;
   if (variant == FieldVariant::kSeed) {
     // Table 5 in SI (MODEL.md 13): distances in m, speeds in m/s.
@@ -55,7 +114,45 @@ PotentialFieldParams potential_field_params(FieldVariant variant) {
   return p;
 }
 
-PotentialField::PotentialField(const PotentialFieldParams& params) : _params(params) { reset(); }
+PotentialField::PotentialField(const PotentialFieldParams& params) : _params(params) {
+  derive();
+  reset();
+}
+
+void PotentialField::set_params(const PotentialFieldParams& params) {
+  _params = params;
+  derive();
+}
+
+void PotentialField::derive() {
+  const PotentialFieldParams& P = _params;
+  Derived& d = _derived;
+  const float t = P.memory_time_s;
+  d.forget_never = !(t < 4294.0f);  // the clock difference tops out at 4294.97 s; NaN never forgets
+  d.forget_all = t < 0.0f;
+  d.forget_after_us = t > 0.0f && !d.forget_never ? static_cast<uint32_t>(t * 1e6f) : 0u;
+  // Echo offsets must fit the int16 memory: at most kMaxRangeMm (the sonars reach 4 m).
+  const float range_m = util::min_of(P.memory_max_range_m, kMaxRangeMm * kMPerMm);
+  d.memory_range_sq_m2 = range_m * range_m;
+  const float spacing_mm = util::min_of(util::abs_of(P.memory_spacing_m) * kMmPerM, 30000.0f);
+  d.spacing_mm = spacing_mm > 0.0f ? static_cast<int16_t>(static_cast<int16_t>(spacing_mm) + 1) : int16_t{0};
+  d.spacing_mm2 = spacing_mm > 0.0f ? static_cast<int32_t>(ceilf(spacing_mm * spacing_mm)) : 0;
+  // Every consumer of the scan looks within one of these distances.
+  float reach = util::max_of(P.follow_range_m, P.follow_distance_m);
+  reach = util::max_of(reach, P.unseen_influence_distance_m);
+  reach = util::max_of(reach, 1.415f * P.corridor_half_width_m);
+  // + 1 mm for the truncation to whole mm; NaN parameters: scan everything.
+  const int16_t radius = to_range_mm(reach);
+  d.scan_radius_mm = !(reach == reach) ? static_cast<int16_t>(kMaxRangeMm)
+                                       : (radius >= 0 && radius < static_cast<int16_t>(kMaxRangeMm)
+                                              ? static_cast<int16_t>(radius + 1)
+                                              : radius);
+  d.half_width_q = to_q(P.corridor_half_width_m);
+  d.influence_sq_m2 = P.influence_distance_m * P.influence_distance_m;
+  d.inv_influence = 1.0f / P.influence_distance_m;
+  d.inv_unseen_influence = 1.0f / P.unseen_influence_distance_m;
+  d.other_sq_mm2 = P.follow_distance_m * P.follow_distance_m * (kMmPerM * kMmPerM);
+}
 
 void PotentialField::reset() {
   _mode = FieldMode::kAttract;
@@ -67,6 +164,8 @@ void PotentialField::reset() {
   _hit_distance_m = 0.0f;
   _escape_start_us = 0;
   _side = _params.default_follow_side >= 0 ? 1 : -1;
+  _anchor_x_mm = 0;
+  _anchor_y_mm = 0;
   for (uint8_t i = 0; i < kMemorySize; ++i) _memory[i].used = false;
 }
 
@@ -78,13 +177,17 @@ uint8_t PotentialField::memory_count() const {
 
 bool PotentialField::memory_point(uint8_t i, Vec2* out) const {
   if (i >= kMemorySize || !_memory[i].used || out == nullptr) return false;
-  *out = _memory[i].position_m;
+  *out = Vec2(static_cast<float>(_anchor_x_mm + _memory[i].x_mm) * kMPerMm,
+              static_cast<float>(_anchor_y_mm + _memory[i].y_mm) * kMPerMm);
   return true;
 }
 
 Vec2 PotentialField::attraction(const Vec2& position_m, const Vec2& target_m) const {
   const Vec2 e = target_m - position_m;
-  const float d = e.norm();
+  return attraction_of(e, e.norm());
+}
+
+Vec2 PotentialField::attraction_of(const Vec2& e, float d) const {
   if (!(d > 1e-6f)) return Vec2();
   const float k = _params.attraction_gain_m_s;
   const float dq = _params.quadratic_radius_m;
@@ -94,24 +197,66 @@ Vec2 PotentialField::attraction(const Vec2& position_m, const Vec2& target_m) co
 
 Vec2 PotentialField::repulsion(const Vec2& position_m, const ObstaclePoint& point) const {
   const Vec2 r = position_m - point.position_m;
-  const float raw = r.norm();
-  if (!(raw > 0.0f) || !util::is_finite(raw)) return Vec2();
-  const float d = util::max_of(raw, kMinObstacleDistanceM);
-  const Vec2 u = r / raw;
   if (_params.variant == FieldVariant::kSeed) {
+    const float raw = r.norm();
+    if (!(raw > 0.0f) || !util::is_finite_bits(raw)) return Vec2();
+    const float d = util::max_of(raw, kMinObstacleDistanceM);
+    const Vec2 u = r / raw;
     // Side sonars V = -K ln d (|f| = K/d); middle V = K/d (|f| = K/d^2); no cut-off.
     const bool middle = util::abs_of(point.bearing_rad) < 0.01f;
     const float mag = middle ? _params.seed_middle_gain / (d * d) : _params.seed_side_gain / d;
     return u * mag;
   }
-  const float d0 = _params.influence_distance_m;
-  if (!(d < d0)) return Vec2();
-  // V = K_o (1/d - 1/d0)^2 / 2  ->  |f| = K_o (1/d - 1/d0) / d^2.
-  return u * (_params.repulsion_gain * (1.0f / d - 1.0f / d0) / (d * d));
+  return repulsion_default(r, r.norm_sq());
 }
 
-void PotentialField::remember(const Vec2& q, uint32_t now_us) {
-  const float spacing_sq = _params.memory_spacing_m * _params.memory_spacing_m;
+Vec2 PotentialField::repulsion_default(const Vec2& r, float norm_sq) const {
+  // V = K_o (1/d - 1/d0)^2 / 2  ->  f = K_o (1/d - 1/d0) / d^2 along r/|r|. Beyond d0 no square
+  // root; reciprocals instead of divisions (a float division costs four multiplications on the AVR).
+  if (!(norm_sq < _derived.influence_sq_m2)) return Vec2();
+  const float raw = sqrtf(norm_sq);
+  if (!(raw > 0.0f) || !util::is_finite_bits(raw)) return Vec2();
+  const float d = util::max_of(raw, kMinObstacleDistanceM);
+  if (!(d < _params.influence_distance_m)) return Vec2();
+  const float inv_raw = 1.0f / raw;
+  const float inv_d = raw < kMinObstacleDistanceM ? kInvMinObstacleDistance : inv_raw;
+  return r * (inv_raw * (_params.repulsion_gain * (inv_d - _derived.inv_influence) * inv_d * inv_d));
+}
+
+bool PotentialField::frame_for(const Vec2& p, float c, float s, ScanFrame* fr) {
+  fr->c = c;
+  fr->s = s;
+  fr->cos_q = to_q14(c);
+  fr->sin_q = to_q14(s);
+  fr->valid = false;
+  if (!(util::abs_of(p.x) < kMaxWorldM && util::abs_of(p.y) < kMaxWorldM)) return false;
+  const int32_t px = round_small(p.x * kMmPerM), py = round_small(p.y * kMmPerM);
+  int32_t rx = px - _anchor_x_mm, ry = py - _anchor_y_mm;
+  if (rx > kRebaseMm || rx < -kRebaseMm || ry > kRebaseMm || ry < -kRebaseMm) {
+    // Re-base on the robot (rare: every 8 m of travel); exact, the points move by whole mm.
+    for (uint8_t i = 0; i < kMemorySize; ++i) {
+      Remembered& m = _memory[i];
+      if (!m.used) continue;
+      const int32_t nx = m.x_mm - rx, ny = m.y_mm - ry;
+      if (nx > kKeepMm || nx < -kKeepMm || ny > kKeepMm || ny < -kKeepMm) {
+        m.used = false;
+      } else {
+        m.x_mm = static_cast<int16_t>(nx);
+        m.y_mm = static_cast<int16_t>(ny);
+      }
+    }
+    _anchor_x_mm = px;
+    _anchor_y_mm = py;
+    rx = ry = 0;
+  }
+  fr->x_mm = static_cast<int16_t>(rx);
+  fr->y_mm = static_cast<int16_t>(ry);
+  fr->valid = true;
+  return true;
+}
+
+void PotentialField::remember(int16_t x_mm, int16_t y_mm, uint32_t now_us) {
+  const int16_t lim = _derived.spacing_mm;
   uint8_t free_slot = kMemorySize;
   uint8_t oldest = 0;
   uint32_t oldest_age = 0;
@@ -121,7 +266,8 @@ void PotentialField::remember(const Vec2& q, uint32_t now_us) {
       if (free_slot == kMemorySize) free_slot = i;
       continue;
     }
-    if ((m.position_m - q).norm_sq() < spacing_sq) {
+    const int16_t dx = sub16(m.x_mm, x_mm), dy = sub16(m.y_mm, y_mm);
+    if (dx < lim && dx > -lim && dy < lim && dy > -lim && mul(dx, dx) + mul(dy, dy) < _derived.spacing_mm2) {
       m.seen_us = now_us;  // the same bit of wall seen again
       return;
     }
@@ -132,69 +278,100 @@ void PotentialField::remember(const Vec2& q, uint32_t now_us) {
     }
   }
   const uint8_t slot = free_slot != kMemorySize ? free_slot : oldest;
-  _memory[slot].position_m = q;
+  _memory[slot].x_mm = x_mm;
+  _memory[slot].y_mm = y_mm;
   _memory[slot].seen_us = now_us;
   _memory[slot].used = true;
 }
 
 void PotentialField::forget_old(uint32_t now_us) {
+  const Derived& d = _derived;
+  if (d.forget_never) return;
   for (uint8_t i = 0; i < kMemorySize; ++i) {
-    if (_memory[i].used && elapsed_s(now_us, _memory[i].seen_us) > _params.memory_time_s) {
-      _memory[i].used = false;
+    Remembered& m = _memory[i];
+    if (m.used && (d.forget_all || now_us - m.seen_us > d.forget_after_us)) m.used = false;
+  }
+}
+
+void PotentialField::scan_memory(const ScanFrame& fr, const Corridor* corridor, MemoryScan* out) const {
+  // One pass for every consumer; body frame by the Q14 rotation, no float or trig per point.
+  // The sonars' field is |bearing| <= pi/4 ahead, i.e. ahead > 0 and |left| <= ahead.
+  const int32_t half_q = _derived.half_width_q;
+  int16_t radius = _derived.scan_radius_mm;
+  if (corridor != nullptr && corridor->radius_mm > radius) radius = corridor->radius_mm;
+  for (uint8_t i = 0; i < kMemorySize; ++i) {
+    const Remembered& m = _memory[i];
+    if (!m.used) continue;
+    Nearest c;
+    c.dx_mm = sub16(m.x_mm, fr.x_mm);
+    c.dy_mm = sub16(m.y_mm, fr.y_mm);
+    if (!within(c.dx_mm, radius) || !within(c.dy_mm, radius)) continue;
+    if (corridor != nullptr && !out->corridor_blocked) {
+      const int32_t along = mul(c.dx_mm, corridor->ux_q) + mul(c.dy_mm, corridor->uy_q);
+      if (along > 0 && along <= corridor->length_q) {
+        const int32_t across = mul(c.dy_mm, corridor->ux_q) - mul(c.dx_mm, corridor->uy_q);
+        if (across < half_q && across > -half_q) out->corridor_blocked = true;
+      }
+    }
+    c.dd_mm2 = mul(c.dx_mm, c.dx_mm) + mul(c.dy_mm, c.dy_mm);
+    c.ahead_q = mul(c.dx_mm, fr.cos_q) + mul(c.dy_mm, fr.sin_q);
+    c.left_q = mul(c.dy_mm, fr.cos_q) - mul(c.dx_mm, fr.sin_q);
+    const int32_t abs_left = c.left_q < 0 ? -c.left_q : c.left_q;
+    const bool ahead = c.ahead_q > 0;
+    if (c.dd_mm2 < out->nearest.dd_mm2) out->nearest = c;
+    if (!ahead || abs_left > c.ahead_q) {
+      Nearest& u = out->unseen[c.left_q > 0 ? 0 : 1];
+      if (c.dd_mm2 < u.dd_mm2) u = c;
+      if (ahead && abs_left < half_q && c.ahead_q < out->clearance_q) out->clearance_q = c.ahead_q;
+    }
+    // Side +1 follows what is left of (or just across) the axis, side -1 the mirror image; the
+    // rest, if ahead, is the other side's.
+    if (c.left_q >= -kFollowSideToleranceQ) {
+      if (c.dd_mm2 < out->follow[0].dd_mm2) out->follow[0] = c;
+    } else if (ahead && c.dd_mm2 < out->other[0].dd_mm2) {
+      out->other[0] = c;
+    }
+    if (c.left_q <= kFollowSideToleranceQ) {
+      if (c.dd_mm2 < out->follow[1].dd_mm2) out->follow[1] = c;
+    } else if (ahead && c.dd_mm2 < out->other[1].dd_mm2) {
+      out->other[1] = c;
     }
   }
 }
 
-bool PotentialField::nearest_remembered(const Vec2& p, Vec2* q, float* d) const {
-  float best = FLT_MAX;
-  for (uint8_t i = 0; i < kMemorySize; ++i) {
-    if (!_memory[i].used) continue;
-    const float dd = (_memory[i].position_m - p).norm_sq();
-    if (dd < best) {
-      best = dd;
-      *q = _memory[i].position_m;
-    }
-  }
-  if (best == FLT_MAX) return false;
-  *d = sqrtf(best);
+bool PotentialField::corridor_for(const Vec2& to_target, float distance_m, Corridor* out) const {
+  if (!(distance_m > 1e-6f)) return false;  // at the target: nothing can be in the way
+  const Vec2 dir = to_target * (1.0f / distance_m);
+  out->ux_q = to_q14(dir.x);
+  out->uy_q = to_q14(dir.y);
+  const float length_m = util::min_of(distance_m, _params.corridor_length_m);
+  out->length_q = to_q(length_m);
+  const int16_t radius = to_range_mm(length_m + _params.corridor_half_width_m);
+  out->radius_mm = radius < static_cast<int16_t>(kMaxRangeMm) ? static_cast<int16_t>(radius + 1) : radius;
   return true;
 }
 
-bool PotentialField::corridor_free(const Vec2& p, const Vec2& target_m, float distance_m) const {
-  if (!(distance_m > 1e-6f)) return true;
-  const Vec2 dir = (target_m - p) / distance_m;
-  const float length = util::min_of(distance_m, _params.corridor_length_m);
-  for (uint8_t i = 0; i < kMemorySize; ++i) {
-    if (!_memory[i].used) continue;
-    const Vec2 v = _memory[i].position_m - p;
-    const float along = v.dot(dir);
-    if (along <= 0.0f || along > length) continue;
-    if (util::abs_of(dir.cross(v)) < _params.corridor_half_width_m) return false;
-  }
-  return true;
-}
-
-void PotentialField::start_escape(const Vec2& p, float yaw_rad, const ObstaclePoint* points, uint8_t count,
-                                  float distance_m, uint32_t now_us) {
+void PotentialField::start_escape(const MemoryScan& scan, const Vec2& p, const ObstaclePoint* points,
+                                  uint8_t count, float distance_m, uint32_t now_us) {
   _mode = FieldMode::kEscape;
   _hit_distance_m = distance_m;
   _escape_start_us = now_us;
   // Keep the nearest obstacle on the side it is already on (turn away from it). Dead ahead, keep the
   // nearer of the left/right echoes on its side; symmetric, use the configured default.
-  Vec2 q;
-  float d = 0.0f;
   int8_t side = _params.default_follow_side >= 0 ? 1 : -1;
-  if (nearest_remembered(p, &q, &d)) {
-    const float bearing = math::angle_diff_rad((q - p).angle_rad(), yaw_rad);
+  if (scan.nearest.found()) {
+    const float bearing = atan2f(static_cast<float>(scan.nearest.left_q), static_cast<float>(scan.nearest.ahead_q));
     if (util::abs_of(bearing) > 0.15f) {
       side = bearing > 0.0f ? 1 : -1;
     } else {
-      float left = FLT_MAX, right = FLT_MAX;
+      float left_sq = FLT_MAX, right_sq = FLT_MAX;
       for (uint8_t i = 0; i < count; ++i) {
-        const float dk = (points[i].position_m - p).norm();
-        if (points[i].bearing_rad > 0.01f) left = util::min_of(left, dk);
-        if (points[i].bearing_rad < -0.01f) right = util::min_of(right, dk);
+        const float dd = (points[i].position_m - p).norm_sq();
+        if (points[i].bearing_rad > 0.01f) left_sq = util::min_of(left_sq, dd);
+        if (points[i].bearing_rad < -0.01f) right_sq = util::min_of(right_sq, dd);
       }
+      const float left = left_sq < FLT_MAX ? sqrtf(left_sq) : FLT_MAX;
+      const float right = right_sq < FLT_MAX ? sqrtf(right_sq) : FLT_MAX;
       if (left < right - 0.02f) side = 1;
       if (right < left - 0.02f) side = -1;
     }
@@ -202,105 +379,56 @@ void PotentialField::start_escape(const Vec2& p, float yaw_rad, const ObstaclePo
   _side = side;
 }
 
-float PotentialField::follow_heading(const Vec2& p, float yaw_rad) const {
+Vec2 PotentialField::follow_direction(const MemoryScan& scan, const ScanFrame& fr) const {
   // The boundary is the nearest remembered point on the followed side (or just across the axis).
   // The other side only pushes: in a passage narrower than twice the follow distance the far wall
   // is as near as the followed one, and adopting it as the boundary would turn the robot round.
   const float side = static_cast<float>(_side);
+  const uint8_t k = _side > 0 ? 0 : 1;
+  const Nearest& nf = scan.follow[k];
+  const Nearest& no = scan.other[k];
   const float df = _params.follow_distance_m;
-  float best_follow = FLT_MAX, best_other = FLT_MAX;
-  Vec2 qf, qo;
-  for (uint8_t i = 0; i < kMemorySize; ++i) {
-    if (!_memory[i].used) continue;
-    const Vec2 v = _memory[i].position_m - p;
-    const Vec2 b = v.rotated(-yaw_rad);  // body frame: x forward, y left
-    const float dd = v.norm_sq();
-    if (side * b.y >= -kFollowSideToleranceM) {
-      if (dd < best_follow) {
-        best_follow = dd;
-        qf = _memory[i].position_m;
-      }
-    } else if (b.x > 0.0f && dd < best_other) {
-      best_other = dd;
-      qo = _memory[i].position_m;
-    }
-  }
   Vec2 dir;
-  const float d = best_follow < FLT_MAX ? sqrtf(best_follow) : FLT_MAX;
+  const float d = nf.found() ? distance_m(nf.dd_mm2) : FLT_MAX;
   if (d > _params.follow_range_m || !(d > 1e-4f)) {
-    // Lost the boundary (e.g. round a thin end faster than the memory refreshed): arc back towards it.
-    dir = Vec2::from_polar(1.0f, yaw_rad + side * 0.5f);
+    // Lost the boundary (e.g. round a thin end faster than the memory refreshed): arc back towards
+    // it, heading yaw + side * 0.5 rad.
+    dir = Vec2(fr.c * kCosLostTurn - side * fr.s * kSinLostTurn, fr.s * kCosLostTurn + side * fr.c * kSinLostTurn);
   } else {
-    const Vec2 n = (p - qf) / d;  // from the obstacle to the robot
-    const Vec2 tangent = n.rotated(side * (math::kPi * 0.5f));
+    const float inv_d = 1.0f / d;
+    const Vec2 n = offset_m(nf.dx_mm, nf.dy_mm) * -inv_d;                 // from the obstacle to the robot
+    const Vec2 tangent = _side > 0 ? Vec2(-n.y, n.x) : Vec2(n.y, -n.x);  // n turned by side * 90 deg
     // Rounding a convex end the boundary point falls behind, unseen, and the real end may reach past
     // the last remembered point by a cone's width: widen the berth as the point moves from abeam
     // (no margin, a straight wall) to straight behind (full margin).
-    const float behind = util::clamp(-(qf - p).dot(Vec2::from_polar(1.0f, yaw_rad)) / d, 0.0f, 1.0f);
+    const float behind = util::clamp(-static_cast<float>(nf.ahead_q) * kMPerQ * inv_d, 0.0f, 1.0f);
     const float target = df + _params.follow_corner_margin_m * behind;
     // theta > 0 steers towards the obstacle (too far), < 0 away (too close).
     const float theta = util::clamp(_params.follow_gain_rad_m * (d - target), -1.0f, 1.0f);
-    dir = tangent * cosf(theta) - n * sinf(theta);
+    float sin_t, cos_t;
+    sin_cos_small(theta, &sin_t, &cos_t);
+    dir = tangent * cos_t - n * sin_t;
   }
-  if (best_other < df * df && best_other > 1e-8f) {
-    const float dother = sqrtf(best_other);
-    dir += (p - qo) * (kOtherSidePush * (df - dother) / (df * dother));
+  if (no.found() && static_cast<float>(no.dd_mm2) < _derived.other_sq_mm2) {
+    const float dother = distance_m(no.dd_mm2);  // > 0: a point on the robot is not "ahead"
+    dir -= offset_m(no.dx_mm, no.dy_mm) * (kOtherSidePush * (df - dother) / (df * dother));
   }
-  return dir.norm_sq() > 1e-12f ? dir.angle_rad() : yaw_rad;
+  return dir;
 }
 
-float PotentialField::clearance_ahead(const Vec2& p, float yaw_rad, const ObstaclePoint* points,
-                                      uint8_t count) const {
-  // Free length of the robot's swept corridor, from this tick's echoes and, outside the sonars'
-  // field, from the remembered points (an edge passed a moment ago is beside the robot, where no
-  // sonar looks any more). Inside the field the sonars are trusted: a remembered point there may be
-  // a cone artefact, e.g. a wide gap seen as closed from far away.
-  float best = FLT_MAX;
-  const float half = _params.corridor_half_width_m;
-  for (uint8_t i = 0; i < count; ++i) {
-    const Vec2 b = (points[i].position_m - p).rotated(-yaw_rad);  // body frame
-    if (b.x > 0.0f && util::abs_of(b.y) < half) best = util::min_of(best, b.x);
-  }
-  if (_params.variant == FieldVariant::kDefault) {
-    for (uint8_t i = 0; i < kMemorySize; ++i) {
-      if (!_memory[i].used) continue;
-      const Vec2 b = (_memory[i].position_m - p).rotated(-yaw_rad);
-      if (b.x > 0.0f && util::abs_of(b.y) < half && util::abs_of(b.y) > b.x * kTanSonarHalfField) {
-        best = util::min_of(best, b.x);
-      }
-    }
-  }
-  return best;
-}
-
-Vec2 PotentialField::unseen_repulsion(const Vec2& p, float yaw_rad) const {
+Vec2 PotentialField::unseen_repulsion(const MemoryScan& scan) const {
   // The nearest remembered point on each side outside the sonar cones repels like an echo would.
-  float best[2] = {FLT_MAX, FLT_MAX};
-  Vec2 q[2];
-  // Bearings by rotating into the body frame once, not atan2 per point: on the AVR each atan2f or
-  // sinf costs about 0.2 ms and the memory holds 32 points (this loop dominated the control step).
-  // Inside the field |bearing| <= pi/4, i.e. ahead and |left| <= forward (tan(pi/4) = 1).
-  static_assert(kSonarHalfFieldRad > 0.7853f && kSonarHalfFieldRad < 0.7854f, "the test below assumes pi/4");
-  const float c = cosf(yaw_rad), sn = sinf(yaw_rad);
-  for (uint8_t i = 0; i < kMemorySize; ++i) {
-    if (!_memory[i].used) continue;
-    const Vec2 v = _memory[i].position_m - p;
-    const float ahead = v.x * c + v.y * sn, left = v.y * c - v.x * sn;
-    if (ahead > 0.0f && util::abs_of(left) <= ahead) continue;
-    const uint8_t s = left > 0.0f ? 0 : 1;
-    const float dd = v.norm_sq();
-    if (dd < best[s]) {
-      best[s] = dd;
-      q[s] = _memory[i].position_m;
-    }
-  }
   Vec2 f;
   const float d0 = _params.unseen_influence_distance_m;
   for (uint8_t s = 0; s < 2; ++s) {
-    if (best[s] == FLT_MAX) continue;
-    const float d = util::max_of(static_cast<float>(sqrtf(best[s])), kMinObstacleDistanceM);
+    const Nearest& q = scan.unseen[s];
+    if (!q.found()) continue;
+    const float d = util::max_of(distance_m(q.dd_mm2), kMinObstacleDistanceM);
     if (!(d < d0)) continue;
-    f += (p - q[s]) * (_params.repulsion_gain * (1.0f / d - 1.0f / d0) / (d * d * d));
+    const float inv_d = 1.0f / d;
+    // (p - q) K_o (1/d - 1/d0) / d^3
+    const float k = _params.repulsion_gain * (inv_d - _derived.inv_unseen_influence) * inv_d * inv_d * inv_d;
+    f -= offset_m(q.dx_mm, q.dy_mm) * k;
   }
   return f;
 }
@@ -341,19 +469,33 @@ FieldCommand PotentialField::seed_step(const Vec2& p, float yaw_rad, const Obsta
 
 FieldCommand PotentialField::update(const Vec2& position_m, float yaw_rad, const Vec2& target_m,
                                     const ObstaclePoint* points, uint8_t count, uint32_t now_us) {
+  return step(position_m, yaw_rad, 0.0f, 0.0f, false, target_m, points, count, now_us);
+}
+
+FieldCommand PotentialField::update(const Vec2& position_m, float yaw_rad, float cos_yaw, float sin_yaw,
+                                    const Vec2& target_m, const ObstaclePoint* points, uint8_t count,
+                                    uint32_t now_us) {
+  return step(position_m, yaw_rad, cos_yaw, sin_yaw, true, target_m, points, count, now_us);
+}
+
+FieldCommand PotentialField::step(const Vec2& position_m, float yaw_rad, float cos_yaw, float sin_yaw,
+                                  bool have_trig, const Vec2& target_m, const ObstaclePoint* points,
+                                  uint8_t count, uint32_t now_us) {
   const PotentialFieldParams& P = _params;
   FieldCommand cmd;
   cmd.mode = _mode;
-  if (!finite_vec(position_m) || !util::is_finite(yaw_rad) || !finite_vec(target_m)) {
-    cmd.heading_rad = util::is_finite(yaw_rad) ? yaw_rad : 0.0f;
+  if (!finite_vec(position_m) || !util::is_finite_bits(yaw_rad) || !finite_vec(target_m)) {
+    cmd.heading_rad = util::is_finite_bits(yaw_rad) ? yaw_rad : 0.0f;
     return cmd;  // no trustworthy pose: stand still
   }
   cmd.heading_rad = yaw_rad;
   const Vec2 p = position_m;
-  const float d = (target_m - p).norm();
+  const Vec2 to_target = target_m - p;
+  const float d = to_target.norm();
   cmd.distance_to_target_m = d;
 
-  if (!_has_target || (target_m - _target).norm_sq() > 1e-4f) {
+  const bool same_target = _has_target && target_m.x == _target.x && target_m.y == _target.y;
+  if (!same_target && (!_has_target || (target_m - _target).norm_sq() > 1e-4f)) {
     // A new target: fresh stagnation and escape bookkeeping (the obstacles are still where they were).
     _has_target = true;
     _target = target_m;
@@ -367,40 +509,54 @@ FieldCommand PotentialField::update(const Vec2& position_m, float yaw_rad, const
   ObstaclePoint pts[kMaxPoints];
   uint8_t n = 0;
   for (uint8_t i = 0; points != nullptr && i < count && n < kMaxPoints; ++i) {
-    if (finite_vec(points[i].position_m) && util::is_finite(points[i].bearing_rad)) pts[n++] = points[i];
+    if (finite_vec(points[i].position_m) && util::is_finite_bits(points[i].bearing_rad)) pts[n++] = points[i];
   }
 
-  if (P.variant == FieldVariant::kDefault) {
-    forget_old(now_us);
-    const float max_sq = P.memory_max_range_m * P.memory_max_range_m;
-    for (uint8_t i = 0; i < n; ++i) {
-      if ((pts[i].position_m - p).norm_sq() <= max_sq) remember(pts[i].position_m, now_us);
+  Vec2 f = attraction_of(to_target, d);
+  if (P.variant == FieldVariant::kSeed) {
+    for (uint8_t i = 0; i < n; ++i) f += repulsion(p, pts[i]);
+    cmd.force_m_s = f;
+    if (reached_check(d, yaw_rad, now_us, &cmd)) return cmd;
+    return seed_step(p, yaw_rad, pts, n, cmd);
+  }
+
+  // The default variant: one fixed-point frame, memory upkeep, one scan; each echo visited once.
+  if (!have_trig) {
+    cos_yaw = cosf(yaw_rad);
+    sin_yaw = sinf(yaw_rad);
+  }
+  ScanFrame fr;
+  frame_for(p, cos_yaw, sin_yaw, &fr);
+  forget_old(now_us);
+  const float half = P.corridor_half_width_m;
+  // Echoes farther than this cannot be in the corridor closer than slow_clearance_m.
+  const float clear_sq = 1.01f * (util::square(P.slow_clearance_m) + util::square(half));
+  float clearance = FLT_MAX;
+  for (uint8_t i = 0; i < n; ++i) {
+    const Vec2 v = pts[i].position_m - p;
+    const float v_sq = v.norm_sq();
+    if (fr.valid && v_sq <= _derived.memory_range_sq_m2) {
+      remember(static_cast<int16_t>(fr.x_mm + round_small(v.x * kMmPerM)),
+               static_cast<int16_t>(fr.y_mm + round_small(v.y * kMmPerM)), now_us);
+    }
+    f += repulsion_default(-v, v_sq);
+    if (v_sq < clear_sq) {
+      // Swept corridor: body frame x forward, y left.
+      if (util::abs_of(v.y * fr.c - v.x * fr.s) < half) {
+        const float ahead = v.x * fr.c + v.y * fr.s;
+        if (ahead > 0.0f) clearance = util::min_of(clearance, ahead);
+      }
     }
   }
-
-  Vec2 f = attraction(p, target_m);
-  for (uint8_t i = 0; i < n; ++i) f += repulsion(p, pts[i]);
-  if (P.variant == FieldVariant::kDefault) f += unseen_repulsion(p, yaw_rad);
+  // The leave test of an escape (below) needs the corridor to the target: tested in the same scan.
+  Corridor corridor;
+  const bool leave_check = _mode == FieldMode::kEscape && d < _hit_distance_m - P.leave_margin_m;
+  const bool with_corridor = leave_check && corridor_for(to_target, d, &corridor);
+  MemoryScan scan;
+  if (fr.valid) scan_memory(fr, with_corridor ? &corridor : nullptr, &scan);
+  f += unseen_repulsion(scan);
   cmd.force_m_s = f;
-
-  const float stop_radius = _mode == FieldMode::kReached ? P.reach_distance_m + P.reach_release_m : P.reach_distance_m;
-  if (d < stop_radius) {
-    cmd.reached = _mode != FieldMode::kReached;
-    cmd.escape_ended = _mode == FieldMode::kEscape;
-    _mode = FieldMode::kReached;
-    cmd.mode = _mode;
-    cmd.speed_m_s = 0.0f;
-    cmd.heading_rad = yaw_rad;  // phi_d = phi: stop where we are
-    return cmd;
-  }
-  if (_mode == FieldMode::kReached) {
-    _mode = FieldMode::kAttract;
-    _progress_ref_m = d;
-    _progress_ref_us = now_us;
-    _weak = false;
-  }
-
-  if (P.variant == FieldVariant::kSeed) return seed_step(p, yaw_rad, pts, n, cmd);
+  if (reached_check(d, yaw_rad, now_us, &cmd)) return cmd;
 
   const float fnorm = f.norm();
   if (_mode == FieldMode::kAttract) {
@@ -421,10 +577,8 @@ FieldCommand PotentialField::update(const Vec2& position_m, float yaw_rad, const
       stagnant = true;
     }
     if (stagnant) {
-      Vec2 q;
-      float dq = 0.0f;
-      if (nearest_remembered(p, &q, &dq) && dq <= P.follow_range_m) {
-        start_escape(p, yaw_rad, pts, n, d, now_us);
+      if (scan.nearest.found() && distance_m(scan.nearest.dd_mm2) <= P.follow_range_m) {
+        start_escape(scan, p, pts, n, d, now_us);
         cmd.escape_started = true;
       } else {
         // Slow but nothing to go round (e.g. the quadratic zone): just restart the window.
@@ -434,7 +588,7 @@ FieldCommand PotentialField::update(const Vec2& position_m, float yaw_rad, const
       }
     }
   } else if (_mode == FieldMode::kEscape) {
-    if (d < _hit_distance_m - P.leave_margin_m && corridor_free(p, target_m, d)) {
+    if (leave_check && !scan.corridor_blocked) {
       _mode = FieldMode::kAttract;
       cmd.escape_ended = true;
       _progress_ref_m = d;
@@ -446,29 +600,62 @@ FieldCommand PotentialField::update(const Vec2& position_m, float yaw_rad, const
     }
   }
 
-  float speed;
+  // cos(heading error) without trig: the heading is the angle of h, so it is h.(c, s) / |h|.
+  float speed, turn = 1.0f;
   if (_mode == FieldMode::kEscape) {
-    cmd.heading_rad = follow_heading(p, yaw_rad);
+    const Vec2 dir = follow_direction(scan, fr);
+    const float dir_sq = dir.norm_sq();
+    if (dir_sq > 1e-12f) {
+      cmd.heading_rad = dir.angle_rad();
+      if (P.turn_slowdown) turn = (dir.x * fr.c + dir.y * fr.s) / sqrtf(dir_sq);
+    }
     cmd.follow_side = _side;
     speed = P.follow_speed_m_s;
   } else {
-    cmd.heading_rad = fnorm > 1e-6f ? f.angle_rad() : yaw_rad;
+    if (fnorm > 1e-6f) {
+      cmd.heading_rad = f.angle_rad();
+      if (P.turn_slowdown) turn = (f.x * fr.c + f.y * fr.s) / fnorm;
+    }
     // Repulsion steers; it must not drive the robot away from one wall faster than it cruises, into
     // the next one (a gap mouth full of near echoes).
     speed = util::min_of(fnorm, util::min_of(P.speed_max_m_s, P.attraction_gain_m_s));
   }
-  const float clearance = clearance_ahead(p, yaw_rad, pts, n);
+  // Free length of the robot's swept corridor: this tick's echoes (above) and, outside the sonars'
+  // field, the remembered points (an edge passed a moment ago is beside the robot, where no sonar
+  // looks any more). Inside the field the sonars are trusted: a remembered point there may be a
+  // cone artefact, e.g. a wide gap seen as closed from far away.
+  if (scan.clearance_q != Nearest::kNone) {
+    clearance = util::min_of(clearance, static_cast<float>(scan.clearance_q) * kMPerQ);
+  }
   const float span = P.slow_clearance_m - P.stop_clearance_m;
   if (span > 0.0f && clearance < P.slow_clearance_m) {
     speed *= util::max_of(0.0f, (clearance - P.stop_clearance_m) / span);
   }
-  if (P.turn_slowdown) {
-    const float turn = static_cast<float>(cosf(math::angle_diff_rad(cmd.heading_rad, yaw_rad)));
-    speed *= util::max_of(0.0f, turn);
-  }
+  if (P.turn_slowdown) speed *= util::max_of(0.0f, turn);
   cmd.speed_m_s = speed;
   cmd.mode = _mode;
   return cmd;
+}
+
+bool PotentialField::reached_check(float d, float yaw_rad, uint32_t now_us, FieldCommand* cmd) {
+  const PotentialFieldParams& P = _params;
+  const float stop_radius = _mode == FieldMode::kReached ? P.reach_distance_m + P.reach_release_m : P.reach_distance_m;
+  if (d < stop_radius) {
+    cmd->reached = _mode != FieldMode::kReached;
+    cmd->escape_ended = _mode == FieldMode::kEscape;
+    _mode = FieldMode::kReached;
+    cmd->mode = _mode;
+    cmd->speed_m_s = 0.0f;
+    cmd->heading_rad = yaw_rad;  // phi_d = phi: stop where we are
+    return true;
+  }
+  if (_mode == FieldMode::kReached) {
+    _mode = FieldMode::kAttract;
+    _progress_ref_m = d;
+    _progress_ref_us = now_us;
+    _weak = false;
+  }
+  return false;
 }
 
 }  // namespace guidance

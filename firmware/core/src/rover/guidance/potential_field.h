@@ -19,7 +19,8 @@
 //   forgotten after 10 s, only from within 1.2 m where the cone's bearing error is small). It gives
 //   the boundary to follow, the leave corridor, and, outside the sonars' field only, a short-range
 //   repulsion and the clearance of edges already passed. Inside the field current echoes win: a
-//   remembered cone artefact must not close a passable gap.
+//   remembered cone artefact must not close a passable gap. Points are stored to 1 mm and scanned
+//   in fixed point (the AVR has no FPU); points over 30 m from the robot are ignored.
 // kSeed: the seed's laws (side K_LR (p-q)/d^2, middle K_M (p-q)/d^3, no cut-off), its per-sample
 //   "local minimum" rule |f| < v_min -> v_esc, phi - sgn(g) K_g |g|, its Table 5 constants in SI.
 //   Printing errors that make it unusable (attraction sign, arctan(fx/fy): SEED_ERRATA #28-29) are
@@ -42,6 +43,8 @@ enum class FieldMode : uint8_t {
 
 /// Name of a mode for logs ("attract", "escape", "reached").
 const char* field_mode_name(FieldMode mode);
+/// The same name in flash on the AVR (rover/util/flash.h; equal to field_mode_name on the host).
+const char* field_mode_name_flash(FieldMode mode);
 
 /// One sonar echo this tick, already in the world frame.
 struct ObstaclePoint {
@@ -169,6 +172,10 @@ class PotentialField {
   /// points: this tick's sonar echoes in the world frame (count <= kMaxPoints used); now_us: clock.
   FieldCommand update(const math::Vec2& position_m, float yaw_rad, const math::Vec2& target_m,
                       const ObstaclePoint* points, uint8_t count, uint32_t now_us);
+  /// The same with cos(yaw_rad), sin(yaw_rad) supplied by a caller that has them already (the
+  /// motor board places the echoes with them): saves two transcendental calls (~0.2 ms on the AVR).
+  FieldCommand update(const math::Vec2& position_m, float yaw_rad, float cos_yaw, float sin_yaw,
+                      const math::Vec2& target_m, const ObstaclePoint* points, uint8_t count, uint32_t now_us);
 
   /// Attraction f_t at p for target p_t [m/s].
   math::Vec2 attraction(const math::Vec2& position_m, const math::Vec2& target_m) const;
@@ -180,31 +187,100 @@ class PotentialField {
   FieldMode mode() const { return _mode; }
   /// Number of remembered obstacle points.
   uint8_t memory_count() const;
-  /// Remembered point in slot i (< kMemorySize), world ENU [m]; false if the slot is empty.
+  /// Remembered point in slot i (< kMemorySize), world ENU [m] (kept to 1 mm); false if the slot is empty.
   bool memory_point(uint8_t i, math::Vec2* out) const;
   const PotentialFieldParams& params() const { return _params; }
-  void set_params(const PotentialFieldParams& params) { _params = params; }
+  void set_params(const PotentialFieldParams& params);
 
  private:
+  // The memory is kept in integer millimetres and scanned in fixed point: on the AVR a float
+  // operation costs about 8 us, a 16-bit integer one a fraction of a microsecond, and every update
+  // visits all kMemorySize points (1 mm is the sonars' own resolution on the link). Points are
+  // int16 offsets from an anchor that follows the robot (re-based when it is kRebaseMm away).
   struct Remembered {
-    math::Vec2 position_m{};
+    /// Point minus _anchor, world ENU [mm].
+    int16_t x_mm{0};
+    int16_t y_mm{0};
     uint32_t seen_us{0};
     bool used{false};
   };
+  /// A remembered point relative to the robot, found by scan_memory().
+  struct Nearest {
+    static constexpr int32_t kNone = 0x7FFFFFFF;
+    /// Squared distance [mm^2]; kNone when nothing was found.
+    int32_t dd_mm2{kNone};
+    /// Point minus robot, world ENU [mm].
+    int16_t dx_mm{0};
+    int16_t dy_mm{0};
+    /// Body frame (x forward, y left) [mm * 2^14].
+    int32_t ahead_q{0};
+    int32_t left_q{0};
+    bool found() const { return dd_mm2 != kNone; }
+  };
+  /// What one pass over the memory finds for the consumers of one update().
+  struct MemoryScan {
+    Nearest nearest;    ///< any point (stagnation, escape side)
+    Nearest unseen[2];  ///< nearest outside the sonars' field, on the left [0] / right [1]
+    Nearest follow[2];  ///< boundary for follow side +1 [0] / -1 [1]
+    Nearest other[2];   ///< nearest ahead on the side not followed, for side +1 [0] / -1 [1]
+    /// Nearest forward coordinate inside the swept corridor but outside the field [mm * 2^14].
+    int32_t clearance_q{Nearest::kNone};
+    /// A point lies in the leave corridor (when the scan was given one).
+    bool corridor_blocked{false};
+  };
+  /// The leave corridor towards the target, tested during the scan (escape only).
+  struct Corridor {
+    int16_t ux_q{0};  ///< unit direction to the target, Q14
+    int16_t uy_q{0};
+    int32_t length_q{0};  ///< [mm * 2^14]
+    int16_t radius_mm{0};  ///< points beyond (per axis) cannot be in it
+  };
+  /// Robot pose in the memory's fixed point.
+  struct ScanFrame {
+    int16_t x_mm{0};  ///< robot minus _anchor [mm]
+    int16_t y_mm{0};
+    int16_t cos_q{0};  ///< cos(yaw) * 2^14
+    int16_t sin_q{0};
+    float c{1.0f};  ///< cos(yaw), sin(yaw)
+    float s{0.0f};
+    bool valid{false};  ///< position within the fixed point's range (else the memory idles)
+  };
+  /// Parameter-derived constants of the update, computed when the parameters are set.
+  struct Derived {
+    uint32_t forget_after_us{0};
+    bool forget_never{false};
+    bool forget_all{false};
+    float memory_range_sq_m2{0.0f};  ///< echoes within this are remembered [m^2]
+    int16_t spacing_mm{0};           ///< a new point within this (per axis, then squared) refreshes an old one
+    int32_t spacing_mm2{0};
+    int16_t scan_radius_mm{0};  ///< points farther (per axis) concern no consumer of the scan
+    int32_t half_width_q{0};    ///< corridor half-width [mm * 2^14]
+    float influence_sq_m2{0.0f};       ///< influence_distance_m^2 [m^2]
+    float inv_influence{0.0f};         ///< 1 / influence_distance_m [1/m]
+    float inv_unseen_influence{0.0f};  ///< 1 / unseen_influence_distance_m [1/m]
+    float other_sq_mm2{0.0f};          ///< follow_distance_m^2 [mm^2]
+  };
 
-  void remember(const math::Vec2& q, uint32_t now_us);
+  void derive();
+  bool frame_for(const math::Vec2& p, float c, float s, ScanFrame* fr);
+  void remember(int16_t x_mm, int16_t y_mm, uint32_t now_us);
   void forget_old(uint32_t now_us);
-  bool nearest_remembered(const math::Vec2& p, math::Vec2* q, float* d) const;
-  bool corridor_free(const math::Vec2& p, const math::Vec2& target_m, float distance_m) const;
-  void start_escape(const math::Vec2& p, float yaw_rad, const ObstaclePoint* points, uint8_t count,
+  void scan_memory(const ScanFrame& fr, const Corridor* corridor, MemoryScan* out) const;
+  bool corridor_for(const math::Vec2& to_target, float distance_m, Corridor* out) const;
+  void start_escape(const MemoryScan& scan, const math::Vec2& p, const ObstaclePoint* points, uint8_t count,
                     float distance_m, uint32_t now_us);
-  float follow_heading(const math::Vec2& p, float yaw_rad) const;
-  float clearance_ahead(const math::Vec2& p, float yaw_rad, const ObstaclePoint* points, uint8_t count) const;
-  math::Vec2 unseen_repulsion(const math::Vec2& p, float yaw_rad) const;
+  math::Vec2 follow_direction(const MemoryScan& scan, const ScanFrame& fr) const;
+  math::Vec2 unseen_repulsion(const MemoryScan& scan) const;
+  math::Vec2 attraction_of(const math::Vec2& to_target, float distance_m) const;
+  math::Vec2 repulsion_default(const math::Vec2& r, float norm_sq) const;
+  bool reached_check(float distance_m, float yaw_rad, uint32_t now_us, FieldCommand* cmd);
+  FieldCommand step(const math::Vec2& position_m, float yaw_rad, float cos_yaw, float sin_yaw, bool have_trig,
+                    const math::Vec2& target_m, const ObstaclePoint* points, uint8_t count, uint32_t now_us);
   FieldCommand seed_step(const math::Vec2& p, float yaw_rad, const ObstaclePoint* points, uint8_t count,
                          FieldCommand cmd);
 
   PotentialFieldParams _params;
+  Derived _derived;
   FieldMode _mode{FieldMode::kAttract};
   math::Vec2 _target{};
   bool _has_target{false};
@@ -217,6 +293,9 @@ class PotentialField {
   float _hit_distance_m{0.0f};
   uint32_t _escape_start_us{0};
   int8_t _side{1};
+  /// World position of the memory's origin [mm].
+  int32_t _anchor_x_mm{0};
+  int32_t _anchor_y_mm{0};
   Remembered _memory[kMemorySize];
 };
 

@@ -25,6 +25,9 @@ class TextWriter {
   void put_char(char c);
   /// NUL-terminated string (null writes nothing).
   void put_str(const char* s);
+  /// NUL-terminated string in flash (ROVER_PROGMEM / ROVER_PSTR, rover/util/flash.h; null
+  /// writes nothing). The same as put_str on the host.
+  void put_flash_str(const char* flash_s);
   /// Decimal digits of v, no sign, no padding.
   void put_u32(uint32_t v);
   /// raw / 10^decimals with exactly `decimals` digits after the point (zero padded), a leading 0
@@ -38,6 +41,8 @@ class TextWriter {
 
  private:
   void put_digits(uint32_t magnitude, uint8_t min_digits, uint8_t decimals);
+  /// n characters (no NUL needed), in one copy when they all fit.
+  void put_chars(const char* s, size_t n);
 
   char* _buf;
   size_t _cap;

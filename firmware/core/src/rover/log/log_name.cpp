@@ -2,6 +2,7 @@
 #include "rover/log/log_name.h"
 
 #include "rover/log/fixed_text.h"
+#include "rover/util/flash.h"
 
 namespace rover {
 namespace log {
@@ -11,11 +12,13 @@ constexpr uint8_t kDigits = 5;
 
 char upper(char c) { return (c >= 'a' && c <= 'z') ? static_cast<char>(c - 'a' + 'A') : c; }
 
+// literal is a flash string (ROVER_PSTR).
 bool matches(const char* name, size_t pos, const char* literal) {
-  for (size_t i = 0; literal[i] != '\0'; ++i) {
-    if (upper(name[pos + i]) != literal[i]) return false;  // a NUL in name mismatches and stops
+  for (size_t i = 0;; ++i) {
+    const char c = util::flash_char(literal + i);
+    if (c == '\0') return true;
+    if (upper(name[pos + i]) != c) return false;  // a NUL in name mismatches and stops
   }
-  return true;
 }
 
 }  // namespace
@@ -27,23 +30,23 @@ bool format_log_name(uint32_t number, char* buf, size_t capacity) {
     return false;
   }
   TextWriter w(buf, capacity);
-  w.put_str("LOG");
+  w.put_flash_str(ROVER_PSTR("LOG"));
   // put_fixed pads to decimals + 1 digits; with zero decimals, pad by hand to five digits.
   for (uint32_t p = 10000u; p > 1u && number < p; p /= 10u) w.put_char('0');
   w.put_u32(number);
-  w.put_str(".CSV");
+  w.put_flash_str(ROVER_PSTR(".CSV"));
   return !w.truncated() && w.length() == kLogNameChars;
 }
 
 bool parse_log_name(const char* name, uint32_t* number) {
-  if (name == nullptr || !matches(name, 0, "LOG")) return false;
+  if (name == nullptr || !matches(name, 0, ROVER_PSTR("LOG"))) return false;
   uint32_t n = 0;
   for (uint8_t i = 0; i < kDigits; ++i) {
     const char c = name[3 + i];
     if (c < '0' || c > '9') return false;
     n = n * 10u + static_cast<uint32_t>(c - '0');
   }
-  if (!matches(name, 3 + kDigits, ".CSV") || name[kLogNameChars] != '\0') return false;
+  if (!matches(name, 3 + kDigits, ROVER_PSTR(".CSV")) || name[kLogNameChars] != '\0') return false;
   if (number != nullptr) *number = n;
   return true;
 }

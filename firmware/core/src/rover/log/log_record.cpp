@@ -2,9 +2,9 @@
 #include "rover/log/log_record.h"
 
 #include <math.h>
-#include <string.h>
 
 #include "rover/log/fixed_text.h"
+#include "rover/util/flash.h"
 #include "rover/util/quantize.h"
 #include "rover/util/scalar.h"
 
@@ -12,67 +12,83 @@ namespace rover {
 namespace log {
 namespace {
 
-// Column indexes, in table order.
-enum Col : uint8_t {
-  kTMs, kVLeft, kVRight, kTicksLeft, kTicksRight, kYawRate, kYaw, kCompassYaw, kCompassValid,
-  kGyroValid, kSonarLeft, kSonarMiddle, kSonarRight, kSonarLeftStatus, kSonarMiddleStatus,
-  kSonarRightStatus, kLineCode, kGpsLat, kGpsLon, kGpsQuality, kGpsSatellites, kGpsHdop, kGpsAge,
-  kEstX, kEstY, kEstYaw, kCmdV, kCmdYawRate, kPwmLeft, kPwmRight, kDirLeft, kDirRight, kMode,
-  kObserver, kFailsafe, kGuidanceState, kTargetX, kTargetY, kLinkLost, kLinkRejected, kColEnd
-};
-static_assert(kColEnd == kColumnCount, "kColumnCount matches the column enum");
-
 constexpr ColumnKind kU = ColumnKind::kUnsigned;
 constexpr ColumnKind kI = ColumnKind::kInteger;
 constexpr ColumnKind kR = ColumnKind::kReal;
 
+// The column table, one line per column in CSV order: index constant, CSV name (with SI unit),
+// kind, decimals, min_raw, max_raw. An X-macro because the names become separate flash strings
+// (a table of pointers to string literals would keep the 475 characters in RAM on the AVR).
 // Ranges are generous physical bounds: they bound the row length, not the robot. Every real
 // column stays below 5.12e6 raw units, where float(raw) / 10^d and back is exact for all d <= 4,
 // so format -> parse -> format reproduces the text (a float cannot hold 1 mm beyond ~8 km).
-constexpr ColumnSpec kColumns[kColumnCount] = {
-    {"t_ms", kU, 0, 0, 0},
-    {"v_left_m_s", kR, 3, -99999, 99999},
-    {"v_right_m_s", kR, 3, -99999, 99999},
-    {"ticks_left", kI, 0, INT32_MIN, INT32_MAX},
-    {"ticks_right", kI, 0, INT32_MIN, INT32_MAX},
-    {"yaw_rate_rad_s", kR, 4, -999999, 999999},
-    {"yaw_rad", kR, 4, -99999, 99999},
-    {"compass_yaw_rad", kR, 4, -99999, 99999},
-    {"compass_valid", kI, 0, 0, 1},
-    {"gyro_valid", kI, 0, 0, 1},
-    {"sonar_left_m", kR, 3, 0, 99999},
-    {"sonar_middle_m", kR, 3, 0, 99999},
-    {"sonar_right_m", kR, 3, 0, 99999},
-    {"sonar_left_status", kI, 0, 0, 7},
-    {"sonar_middle_status", kI, 0, 0, 7},
-    {"sonar_right_status", kI, 0, 0, 7},
-    {"line_code", kI, 0, 0, 7},
-    {"gps_lat_deg", kI, 7, -900000000, 900000000},
-    {"gps_lon_deg", kI, 7, -1800000000, 1800000000},
-    {"gps_quality", kI, 0, 0, 255},
-    {"gps_satellites", kI, 0, 0, 255},
-    {"gps_hdop", kR, 2, 0, 9999},
-    {"gps_age_ms", kU, 0, 0, 0},
-    {"est_x_m", kR, 3, -4999999, 4999999},
-    {"est_y_m", kR, 3, -4999999, 4999999},
-    {"est_yaw_rad", kR, 4, -99999, 99999},
-    {"cmd_v_m_s", kR, 3, -99999, 99999},
-    {"cmd_yaw_rate_rad_s", kR, 4, -999999, 999999},
-    {"pwm_left", kI, 0, 0, 255},
-    {"pwm_right", kI, 0, 0, 255},
-    {"dir_left", kI, 0, 0, 3},
-    {"dir_right", kI, 0, 0, 3},
-    {"mode", kI, 0, 0, 1},
-    {"observer", kI, 0, 0, 3},
-    {"failsafe", kI, 0, 0, 1},
-    {"guidance_state", kI, 0, 0, 255},
-    {"target_x_m", kR, 3, -4999999, 4999999},
-    {"target_y_m", kR, 3, -4999999, 4999999},
-    {"link_lost", kU, 0, 0, 0},
-    {"link_rejected", kU, 0, 0, 0},
-};
+#define ROVER_LOG_COLUMNS(X)                                 \
+  X(kTMs, t_ms, kU, 0, 0, 0)                                 \
+  X(kVLeft, v_left_m_s, kR, 3, -99999, 99999)                \
+  X(kVRight, v_right_m_s, kR, 3, -99999, 99999)              \
+  X(kTicksLeft, ticks_left, kI, 0, INT32_MIN, INT32_MAX)     \
+  X(kTicksRight, ticks_right, kI, 0, INT32_MIN, INT32_MAX)   \
+  X(kYawRate, yaw_rate_rad_s, kR, 4, -999999, 999999)        \
+  X(kYaw, yaw_rad, kR, 4, -99999, 99999)                     \
+  X(kCompassYaw, compass_yaw_rad, kR, 4, -99999, 99999)      \
+  X(kCompassValid, compass_valid, kI, 0, 0, 1)               \
+  X(kGyroValid, gyro_valid, kI, 0, 0, 1)                     \
+  X(kSonarLeft, sonar_left_m, kR, 3, 0, 99999)               \
+  X(kSonarMiddle, sonar_middle_m, kR, 3, 0, 99999)           \
+  X(kSonarRight, sonar_right_m, kR, 3, 0, 99999)             \
+  X(kSonarLeftStatus, sonar_left_status, kI, 0, 0, 7)        \
+  X(kSonarMiddleStatus, sonar_middle_status, kI, 0, 0, 7)    \
+  X(kSonarRightStatus, sonar_right_status, kI, 0, 0, 7)      \
+  X(kLineCode, line_code, kI, 0, 0, 7)                       \
+  X(kGpsLat, gps_lat_deg, kI, 7, -900000000, 900000000)      \
+  X(kGpsLon, gps_lon_deg, kI, 7, -1800000000, 1800000000)    \
+  X(kGpsQuality, gps_quality, kI, 0, 0, 255)                 \
+  X(kGpsSatellites, gps_satellites, kI, 0, 0, 255)           \
+  X(kGpsHdop, gps_hdop, kR, 2, 0, 9999)                      \
+  X(kGpsAge, gps_age_ms, kU, 0, 0, 0)                        \
+  X(kEstX, est_x_m, kR, 3, -4999999, 4999999)                \
+  X(kEstY, est_y_m, kR, 3, -4999999, 4999999)                \
+  X(kEstYaw, est_yaw_rad, kR, 4, -99999, 99999)              \
+  X(kCmdV, cmd_v_m_s, kR, 3, -99999, 99999)                  \
+  X(kCmdYawRate, cmd_yaw_rate_rad_s, kR, 4, -999999, 999999) \
+  X(kPwmLeft, pwm_left, kI, 0, 0, 255)                       \
+  X(kPwmRight, pwm_right, kI, 0, 0, 255)                     \
+  X(kDirLeft, dir_left, kI, 0, 0, 3)                         \
+  X(kDirRight, dir_right, kI, 0, 0, 3)                       \
+  X(kMode, mode, kI, 0, 0, 1)                                \
+  X(kObserver, observer, kI, 0, 0, 3)                        \
+  X(kFailsafe, failsafe, kI, 0, 0, 1)                        \
+  X(kGuidanceState, guidance_state, kI, 0, 0, 255)           \
+  X(kTargetX, target_x_m, kR, 3, -4999999, 4999999)          \
+  X(kTargetY, target_y_m, kR, 3, -4999999, 4999999)          \
+  X(kLinkLost, link_lost, kU, 0, 0, 0)                       \
+  X(kLinkRejected, link_rejected, kU, 0, 0, 0)
 
-constexpr float kPow10f[5] = {1.0f, 10.0f, 100.0f, 1000.0f, 10000.0f};
+// Column indexes, in table order.
+enum Col : uint8_t {
+#define ROVER_LOG_COLUMN_INDEX(index, name, kind, decimals, min_raw, max_raw) index,
+  ROVER_LOG_COLUMNS(ROVER_LOG_COLUMN_INDEX)
+#undef ROVER_LOG_COLUMN_INDEX
+  kColEnd
+};
+static_assert(kColEnd == kColumnCount, "kColumnCount matches the column table");
+
+#define ROVER_LOG_COLUMN_NAME(index, name, kind, decimals, min_raw, max_raw) \
+  constexpr char kName_##name[] ROVER_PROGMEM = #name;
+ROVER_LOG_COLUMNS(ROVER_LOG_COLUMN_NAME)
+#undef ROVER_LOG_COLUMN_NAME
+
+// In flash on the AVR, names included: read a row with util::flash_read, a name with the flash
+// string helpers (the constexpr size checks below read it at compile time, which is fine).
+constexpr ColumnSpec kColumns[kColumnCount] ROVER_PROGMEM = {
+#define ROVER_LOG_COLUMN_SPEC(index, name, kind, decimals, min_raw, max_raw) \
+  {kName_##name, kind, decimals, min_raw, max_raw},
+    ROVER_LOG_COLUMNS(ROVER_LOG_COLUMN_SPEC)
+#undef ROVER_LOG_COLUMN_SPEC
+};
+#undef ROVER_LOG_COLUMNS
+
+constexpr float kPow10f[5] ROVER_PROGMEM = {1.0f, 10.0f, 100.0f, 1000.0f, 10000.0f};
 
 // --- compile-time sizes, so kMaxRowChars / kHeaderChars in the header cannot drift ---
 
@@ -218,17 +234,25 @@ void set_cell(LogRecord* r, uint8_t col, const Cell& c) {
   }
 }
 
-void put_cell(TextWriter* w, const ColumnSpec& s, const Cell& c) {
-  switch (s.kind) {
-    case ColumnKind::kUnsigned: w->put_u32(c.u); break;
-    case ColumnKind::kInteger: w->put_fixed(util::clamp(c.i, s.min_raw, s.max_raw), s.decimals); break;
-    case ColumnKind::kReal:
-      if (isnan(c.f)) {
-        w->put_str("nan");
-      } else {
-        w->put_fixed(util::quantize(c.f, kPow10f[s.decimals], s.min_raw, s.max_raw), s.decimals);
-      }
-      break;
+// Reads from the (flash) table only the fields the column's kind needs: format_row runs every
+// log period on the sensor board, and a whole-row copy per column costs ~0.2 ms there.
+void put_cell(TextWriter* w, const ColumnSpec* spec, const Cell& c) {
+  const ColumnKind kind = util::flash_read(&spec->kind);
+  if (kind == ColumnKind::kUnsigned) {
+    w->put_u32(c.u);
+    return;
+  }
+  if (kind == ColumnKind::kReal && isnan(c.f)) {
+    w->put_flash_str(ROVER_PSTR("nan"));
+    return;
+  }
+  const uint8_t decimals = util::flash_read(&spec->decimals);
+  const int32_t min_raw = util::flash_read(&spec->min_raw);
+  const int32_t max_raw = util::flash_read(&spec->max_raw);
+  if (kind == ColumnKind::kInteger) {
+    w->put_fixed(util::clamp(c.i, min_raw, max_raw), decimals);
+  } else {
+    w->put_fixed(util::quantize(c.f, util::flash_read(&kPow10f[decimals]), min_raw, max_raw), decimals);
   }
 }
 
@@ -249,7 +273,7 @@ bool parse_cell(const char* text, size_t len, const ColumnSpec& s, Cell* c) {
       }
       int32_t raw;
       if (!parse_fixed(text, len, s.decimals, &raw) || raw < s.min_raw || raw > s.max_raw) return false;
-      c->f = static_cast<float>(raw) / kPow10f[s.decimals];
+      c->f = static_cast<float>(raw) / util::flash_read(&kPow10f[s.decimals]);
       return true;
     }
   }
@@ -273,13 +297,13 @@ size_t finish(TextWriter* w, char* buf, size_t capacity) {
 
 }  // namespace
 
-const ColumnSpec& column_spec(uint8_t i) { return kColumns[i < kColumnCount ? i : kColumnCount - 1]; }
+ColumnSpec column_spec(uint8_t i) { return util::flash_read(&kColumns[i < kColumnCount ? i : kColumnCount - 1]); }
 
 size_t format_header(char* buf, size_t capacity) {
   TextWriter w(buf, capacity);
   for (uint8_t i = 0; i < kColumnCount; ++i) {
     if (i > 0) w.put_char(',');
-    w.put_str(kColumns[i].name);
+    w.put_flash_str(util::flash_read(&kColumns[i].name));
   }
   w.put_char('\n');
   return finish(&w, buf, capacity);
@@ -289,7 +313,7 @@ size_t format_row(const LogRecord& record, char* buf, size_t capacity) {
   TextWriter w(buf, capacity);
   for (uint8_t i = 0; i < kColumnCount; ++i) {
     if (i > 0) w.put_char(',');
-    put_cell(&w, kColumns[i], get_cell(record, i));
+    put_cell(&w, &kColumns[i], get_cell(record, i));
   }
   w.put_char('\n');
   return finish(&w, buf, capacity);
@@ -309,7 +333,7 @@ ParseStatus parse_row(const char* line, size_t len, LogRecord* out, uint8_t* bad
       return ParseStatus::kTooManyColumns;
     }
     Cell c;
-    if (!parse_cell(line + start, i - start, kColumns[col], &c)) {
+    if (!parse_cell(line + start, i - start, util::flash_read(&kColumns[col]), &c)) {
       if (bad_column != nullptr) *bad_column = col;
       return ParseStatus::kBadField;
     }
@@ -334,8 +358,9 @@ bool is_header(const char* line, size_t len) {
       if (pos >= len || line[pos] != ',') return false;
       ++pos;
     }
-    const size_t n = strlen(kColumns[i].name);
-    if (len - pos < n || memcmp(line + pos, kColumns[i].name, n) != 0) return false;
+    const char* name = util::flash_read(&kColumns[i].name);
+    const size_t n = util::flash_strlen(name);
+    if (len - pos < n || !util::flash_equals(line + pos, n, name)) return false;
     pos += n;
   }
   return pos == len;

@@ -68,7 +68,7 @@ enum class ColumnKind : uint8_t {
 
 /// One column of the table. Ranges are in raw units (value * 10^decimals), inclusive.
 struct ColumnSpec {
-  const char* name;
+  const char* name;  ///< NUL-terminated; on the AVR a flash address (read it with rover/util/flash.h)
   ColumnKind kind;
   uint8_t decimals;
   int32_t min_raw;  ///< kUnsigned: 0
@@ -82,8 +82,9 @@ constexpr size_t kMaxRowChars = 268;
 /// Length of the header line including "\n" (excluding the NUL).
 constexpr size_t kHeaderChars = 474;
 
-/// Column i (i < kColumnCount; larger i gives the last column).
-const ColumnSpec& column_spec(uint8_t i);
+/// Column i (i < kColumnCount; larger i gives the last column), copied out of the table (which
+/// is in flash on the AVR).
+ColumnSpec column_spec(uint8_t i);
 
 /// Write the header line ("t_ms,...,link_rejected\n"). Returns its length, or 0 with buf set to ""
 /// if capacity (which counts the NUL) is too small. Never writes past capacity.

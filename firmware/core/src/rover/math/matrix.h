@@ -260,6 +260,41 @@ inline bool cholesky_solve(const Mat<N, N>& a, const Mat<N, K>& b, Mat<N, K>* x)
   return true;
 }
 
+/// Solve (L L^T) x = b from the Cholesky factor l of cholesky(): one reciprocal per row instead of
+/// a division per element (a float division costs about four multiplications on the AVR).
+template <uint8_t N, uint8_t K>
+inline Mat<N, K> cholesky_solve_factored(const Mat<N, N>& l, const Mat<N, K>& b) {
+  float inv[N];
+  for (uint8_t i = 0; i < N; ++i) inv[i] = 1.0f / l.data[i][i];
+  Mat<N, K> y;
+  for (uint8_t k = 0; k < K; ++k) {
+    for (uint8_t i = 0; i < N; ++i) {
+      float s = b.data[i][k];
+      for (uint8_t j = 0; j < i; ++j) s -= l.data[i][j] * y.data[j][k];
+      y.data[i][k] = s * inv[i];
+    }
+  }
+  Mat<N, K> x;
+  for (uint8_t k = 0; k < K; ++k) {
+    for (uint8_t ii = N; ii > 0; --ii) {
+      const uint8_t i = static_cast<uint8_t>(ii - 1);
+      float s = y.data[i][k];
+      for (uint8_t j = static_cast<uint8_t>(i + 1); j < N; ++j) s -= l.data[j][i] * x.data[j][k];
+      x.data[i][k] = s * inv[i];
+    }
+  }
+  return x;
+}
+
+/// Squared Mahalanobis norm nu^T (L L^T)^-1 nu from the Cholesky factor l of cholesky().
+template <uint8_t N>
+inline float mahalanobis_sq_factored(const Mat<N, N>& l, const Mat<N, 1>& nu) {
+  const Mat<N, 1> y = forward_substitute(l, nu);
+  float s = 0.0f;
+  for (uint8_t i = 0; i < N; ++i) s += y.data[i][0] * y.data[i][0];
+  return s;
+}
+
 /// Squared Mahalanobis norm nu^T a^-1 nu for SPD a; false if a is not PD.
 template <uint8_t N>
 inline bool mahalanobis_sq(const Mat<N, N>& a, const Mat<N, 1>& nu, float* d2) {

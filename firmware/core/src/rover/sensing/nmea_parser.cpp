@@ -3,6 +3,7 @@
 
 #include <string.h>
 
+#include "rover/util/flash.h"
 #include "rover/util/scalar.h"
 
 namespace rover {
@@ -240,13 +241,13 @@ NmeaTalker talker_of(char a, char b) {
 }
 
 NmeaSentence sentence_of(const char* f) {
-  if (memcmp(f, "GGA", 3) == 0) return NmeaSentence::kGga;
-  if (memcmp(f, "RMC", 3) == 0) return NmeaSentence::kRmc;
-  if (memcmp(f, "VTG", 3) == 0) return NmeaSentence::kVtg;
-  if (memcmp(f, "GSA", 3) == 0) return NmeaSentence::kGsa;
-  if (memcmp(f, "GLL", 3) == 0) return NmeaSentence::kGll;
-  if (memcmp(f, "GNS", 3) == 0) return NmeaSentence::kGns;
-  if (memcmp(f, "ZDA", 3) == 0) return NmeaSentence::kZda;
+  if (util::flash_equals(f, 3, ROVER_PSTR("GGA"))) return NmeaSentence::kGga;
+  if (util::flash_equals(f, 3, ROVER_PSTR("RMC"))) return NmeaSentence::kRmc;
+  if (util::flash_equals(f, 3, ROVER_PSTR("VTG"))) return NmeaSentence::kVtg;
+  if (util::flash_equals(f, 3, ROVER_PSTR("GSA"))) return NmeaSentence::kGsa;
+  if (util::flash_equals(f, 3, ROVER_PSTR("GLL"))) return NmeaSentence::kGll;
+  if (util::flash_equals(f, 3, ROVER_PSTR("GNS"))) return NmeaSentence::kGns;
+  if (util::flash_equals(f, 3, ROVER_PSTR("ZDA"))) return NmeaSentence::kZda;
   return NmeaSentence::kNone;
 }
 
@@ -279,15 +280,16 @@ void NmeaParser::reset() {
   _type = NmeaSentence::kNone;
   _talker = NmeaTalker::kNone;
   _field_count = 0;
+  // From flash: `_fix = NmeaFix();` and the like copy RAM images of their NaN defaults on the AVR.
   _counters = NmeaCounters();
-  _fix = NmeaFix();
-  _gga = GgaData();
-  _rmc = RmcData();
-  _vtg = VtgData();
-  _gsa = GsaData();
-  _gll = GllData();
-  _gns = GnsData();
-  _zda = ZdaData();
+  _fix = util::flash_default<NmeaFix>();
+  _gga = util::flash_default<GgaData>();
+  _rmc = util::flash_default<RmcData>();
+  _vtg = util::flash_default<VtgData>();
+  _gsa = util::flash_default<GsaData>();
+  _gll = util::flash_default<GllData>();
+  _gns = util::flash_default<GnsData>();
+  _zda = util::flash_default<ZdaData>();
 }
 
 uint32_t NmeaParser::rejected() const {
@@ -466,7 +468,7 @@ NmeaSentence NmeaParser::parse_fields() {
   if (_field_count < static_cast<uint16_t>(min_fields(_type)) + 1u) return NmeaSentence::kNone;
   switch (_type) {
     case NmeaSentence::kGga: {
-      GgaData d;
+      GgaData d = util::flash_default<GgaData>();
       if (!parse_gga(&d)) return NmeaSentence::kNone;
       _gga = d;
       apply_position(_type, d.time, d.has_position, d.position, d.quality > 0);
@@ -477,7 +479,7 @@ NmeaSentence NmeaParser::parse_fields() {
       break;
     }
     case NmeaSentence::kRmc: {
-      RmcData d;
+      RmcData d = util::flash_default<RmcData>();
       if (!parse_rmc(&d)) return NmeaSentence::kNone;
       _rmc = d;
       apply_position(_type, d.time, d.has_position, d.position, d.status_valid);
@@ -487,7 +489,7 @@ NmeaSentence NmeaParser::parse_fields() {
       break;
     }
     case NmeaSentence::kVtg: {
-      VtgData d;
+      VtgData d = util::flash_default<VtgData>();
       if (!parse_vtg(&d)) return NmeaSentence::kNone;
       _vtg = d;
       _fix.speed_m_s = d.speed_m_s;
@@ -495,20 +497,20 @@ NmeaSentence NmeaParser::parse_fields() {
       break;
     }
     case NmeaSentence::kGsa: {
-      GsaData d;
+      GsaData d = util::flash_default<GsaData>();
       if (!parse_gsa(&d)) return NmeaSentence::kNone;
       _gsa = d;
       break;
     }
     case NmeaSentence::kGll: {
-      GllData d;
+      GllData d = util::flash_default<GllData>();
       if (!parse_gll(&d)) return NmeaSentence::kNone;
       _gll = d;
       apply_position(_type, d.time, d.has_position, d.position, d.status_valid);
       break;
     }
     case NmeaSentence::kGns: {
-      GnsData d;
+      GnsData d = util::flash_default<GnsData>();
       if (!parse_gns(&d)) return NmeaSentence::kNone;
       _gns = d;
       apply_position(_type, d.time, d.has_position, d.position, d.quality > 0);
@@ -519,7 +521,7 @@ NmeaSentence NmeaParser::parse_fields() {
       break;
     }
     case NmeaSentence::kZda: {
-      ZdaData d;
+      ZdaData d = util::flash_default<ZdaData>();
       if (!parse_zda(&d)) return NmeaSentence::kNone;
       _zda = d;
       if (d.time.valid) _fix.time = d.time;
