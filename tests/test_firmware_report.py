@@ -78,15 +78,10 @@ def test_motor_board_control_step(report):
 
 @pytest.mark.parametrize("board", firmware.BOARDS)
 def test_harness_checks(report, board):
-    # The lockstep comparison with the host core has its own test below.
-    failed = [f"{c['name']}: {c['detail']}" for c in report[board]["checks"]
-              if not c["ok"] and not c["name"].startswith("lockstep_")]
+    failed = [f"{c['name']}: {c['detail']}" for c in report[board]["checks"] if not c["ok"]]
     assert not failed, "\n".join(failed)
 
 
-@pytest.mark.xfail(strict=False, reason="issue 4 open: in lockstep the AVR motor board and the host "
-                   "MotorBoard fed the same frames diverge after ~455 ms (host pose jumps 1.3 m); "
-                   "not yet diagnosed")
 def test_motor_board_matches_host_core_in_lockstep(report):
     checks = {c["name"]: c for c in report["motor_board"]["checks"]}
     for name in ("lockstep_status_vs_host_motorboard", "lockstep_shield_pins_vs_host_motorboard"):

@@ -570,3 +570,49 @@ TEST(MotorBoard, ClosedLoopReachesTargetWithEveryObserver) {
     EXPECT_LT(r.final_distance_m, 0.40) << static_cast<int>(o);
   }
 }
+
+TEST(MotorBoard, EkfUpdatesAfterTheControlStepKeepTheirOrder) {
+  // With the EKF the compass update and a GPS fix received after the control step are applied in
+  // the following ticks. Whether those ticks come (a board looping at 1 kHz) or not (frames only),
+  // the filter runs the same sequence: the control steps see the same poses and command the same.
+  BoardConfig cfg;
+  cfg.observer = rlink::ObserverKind::kEkf;
+  cfg.environment = app::Environment::kOutdoor;
+  MotorBoard looping(cfg), framed(cfg);
+  rover::sensing::GeodeticConverter geo;
+  geo.set_origin(rover::sensing::GeoPoint(cfg.origin_lat_e7, cfg.origin_lon_e7));
+  Stream s;
+  uint32_t t = 0;
+  for (int k = 0; k < 150; ++k) {
+    rlink::SensorFrame f = s.next(0.3, 0.32);
+    f.compass_yaw_rad = f.yaw_rad + 0.05f * static_cast<float>(std::sin(0.3 * k));  // a noisy compass
+    std::vector<std::vector<uint8_t>> frames{harness::encode(f)};
+    if (k % 25 == 24) {
+      rlink::GpsFrame g;
+      g.seq = s.seq++;
+      const rover::sensing::GeoPoint fix = geo.to_geodetic(rover::math::Vec2(0.006f * static_cast<float>(k) + 0.8f, -0.3f));
+      g.lat_e7 = fix.lat_e7;
+      g.lon_e7 = fix.lon_e7;
+      g.quality = 1;
+      g.satellites = 9;
+      g.hdop = 0.9f;
+      frames.push_back(harness::encode(g));  // same tick, after the sensor frame
+    }
+    t += 20000;
+    const MotorOutputs& a = looping.tick(t, harness::frames_input(frames));
+    const MotorOutputs& b = framed.tick(t, harness::frames_input(frames));
+    ASSERT_EQ(a.control_ran, b.control_ran) << k;
+    ASSERT_TRUE(a.control_ran || k < 2) << k;  // after the failsafe's resume frames
+    const rlink::StatusFrame sa = status_of(a), sb = status_of(b);
+    ASSERT_EQ(sa.x_m, sb.x_m) << k;
+    ASSERT_EQ(sa.y_m, sb.y_m) << k;
+    ASSERT_EQ(sa.yaw_rad, sb.yaw_rad) << k;
+    ASSERT_EQ(a.left.pwm, b.left.pwm) << k;
+    ASSERT_EQ(a.right.pwm, b.right.pwm) << k;
+    for (uint32_t i = 1; i < 20; ++i) idle(&looping, t + 1000u * i);
+  }
+  EXPECT_EQ(looping.gps_fixes_used(), 6u);
+  EXPECT_GE(framed.gps_fixes_used(), 5u);  // the last one waits for the next frame
+  EXPECT_GT(looping.ekf().status().heading_accepted, 100u);
+  EXPECT_GT(looping.pose().x_m, 1.0f);  // the fixes moved it
+}

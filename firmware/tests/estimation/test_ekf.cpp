@@ -368,3 +368,50 @@ TEST(Ekf, InvalidMeasurementsAreRefused) {
   EXPECT_EQ(e.status().gps_rejected, 2u);
   EXPECT_EQ(e.status().heading_rejected, 1u);
 }
+
+TEST(Ekf, DeferredCovarianceEqualsPropagatingAtOnce) {
+  // settle() runs the propagation later; covariance() and every update settle first, so the
+  // filter is bit-for-bit the same whether a caller settles in between or not.
+  Ekf a(Ekf::default_params(), make_pose(0.3f, -0.2f, 2.9f));
+  Ekf b = a;
+  Noise noise(7);
+  for (int k = 0; k < 200; ++k) {
+    const float v = 0.3f + noise.gauss(0.1f), w = 0.8f;
+    a.predict(v, w, 0.02f);
+    b.predict(v, w, 0.02f);
+    EXPECT_TRUE(a.unsettled());
+    a.settle();
+    EXPECT_FALSE(a.unsettled());
+    if (k % 3 == 0) {
+      const float yaw = a.pose().yaw_rad + noise.gauss(0.05f);
+      a.update_heading(yaw);
+      b.update_heading(yaw);
+    }
+    if (k % 50 == 49) {
+      a.update_gps(a.pose().x_m + 1.0f, a.pose().y_m, 2.0f);
+      b.update_gps(b.pose().x_m + 1.0f, b.pose().y_m, 2.0f);
+    }
+  }
+  for (uint8_t r = 0; r < 3; ++r) {
+    for (uint8_t c = 0; c < 3; ++c) EXPECT_EQ(a.covariance()(r, c), b.covariance()(r, c)) << int(r) << "," << int(c);
+  }
+  EXPECT_EQ(a.pose().x_m, b.pose().x_m);
+  EXPECT_EQ(a.pose().yaw_rad, b.pose().yaw_rad);
+  EXPECT_TRUE(symmetric_pd(b.covariance()));
+}
+
+TEST(Ekf, HeadingCosSinAfterPredictMatchesTheHeading) {
+  Ekf e(Ekf::default_params(), make_pose(0.0f, 0.0f, 3.1f));
+  float c = 0.0f, s = 0.0f;
+  EXPECT_FALSE(e.heading_cos_sin(&c, &s));  // nothing predicted yet
+  for (int k = 0; k < 100; ++k) {
+    e.predict(0.4f, -1.5f, 0.02f);  // crosses +-pi
+    ASSERT_TRUE(e.heading_cos_sin(&c, &s));
+    EXPECT_NEAR(c, std::cos(e.pose().yaw_rad), 2e-6f);
+    EXPECT_NEAR(s, std::sin(e.pose().yaw_rad), 2e-6f);
+  }
+  e.update_heading(1.0f);  // moves the heading: the caller must compute them
+  EXPECT_FALSE(e.heading_cos_sin(&c, &s));
+  e.predict(0.4f, 100.0f, 0.02f);  // too large a turn for the short series
+  EXPECT_FALSE(e.heading_cos_sin(&c, &s));
+}

@@ -536,3 +536,81 @@ TEST(PotentialField, DefaultReachesTargetInOpenField) {
   EXPECT_LT(res.time_s, 8.0);
   EXPECT_LT(res.final_distance_m, 0.31);
 }
+
+// ------------------------------------------------------------------ fixed-point memory
+
+namespace {
+World shifted(const World& w, float dx, float dy) {
+  World out;
+  for (const Segment& s : w.walls) out.walls.push_back(seg(s.a.x + dx, s.a.y + dy, s.b.x + dx, s.b.y + dy));
+  return out;
+}
+}  // namespace
+
+TEST(PotentialField, MemoryPointsAreKeptToAMillimetre) {
+  PotentialField pf;
+  const ObstaclePoint pts[] = {point_at(0.3333f, -0.4444f, 0.0f), point_at(-0.7777f, 0.1234f, 0.0f)};
+  pf.update(Vec2(0.01f, 0.02f), 0.0f, Vec2(3.0f, 0.0f), pts, 2, 0);
+  ASSERT_EQ(pf.memory_count(), 2);
+  for (uint8_t i = 0; i < 2; ++i) {
+    Vec2 q;
+    ASSERT_TRUE(pf.memory_point(i, &q));
+    EXPECT_NEAR(q.x, pts[i].position_m.x, 0.0006f);
+    EXPECT_NEAR(q.y, pts[i].position_m.y, 0.0006f);
+  }
+}
+
+TEST(PotentialField, MemoryFollowsARobotFarFromTheOrigin) {
+  // A GPS frame can put the robot hundreds of metres from its origin; the memory's anchor jumps
+  // with it every 8 m without moving the points.
+  PotentialField pf;
+  const ObstaclePoint echo[] = {point_at(300.5f, -200.0f, 0.0f)};
+  pf.update(Vec2(300.0f, -200.0f), 0.0f, Vec2(310.0f, -200.0f), echo, 1, 0);
+  ASSERT_EQ(pf.memory_count(), 1);
+  Vec2 q;
+  for (float x : {305.0f, 308.5f, 309.0f}) {  // the last one re-bases the anchor
+    pf.update(Vec2(x, -200.0f), 0.0f, Vec2(310.0f, -200.0f), nullptr, 0, 20000);
+    ASSERT_EQ(pf.memory_count(), 1) << x;
+    ASSERT_TRUE(pf.memory_point(0, &q));
+    EXPECT_NEAR(q.x, 300.5f, 0.001f) << x;
+    EXPECT_NEAR(q.y, -200.0f, 0.001f) << x;
+  }
+  pf.update(Vec2(330.0f, -200.0f), 0.0f, Vec2(340.0f, -200.0f), nullptr, 0, 40000);
+  EXPECT_EQ(pf.memory_count(), 0);  // 29.5 m behind: dropped at the next re-base
+}
+
+TEST(PotentialField, DefaultEscapesAWallFarFromTheOrigin) {
+  // The u-pocket and wall runs again 300 m out and 9 m before the wall, so that the anchor re-bases
+  // with points in the memory.
+  for (const TrapCase& trap : kTraps) {
+    PotentialField pf;
+    Robot r;
+    r.x = 291.0;
+    r.y = -200.0;
+    const Vec2 target(trap.target.x + 300.0f, trap.target.y - 200.0f);
+    const RunResult res = drive(&pf, shifted(trap.world(), 300.0f, -200.0f), r, target, 240.0, trap.name);
+    EXPECT_TRUE(res.reached) << trap.name << ": stuck at (" << res.x << ", " << res.y << ")";
+    EXPECT_EQ(res.contacts, 0) << trap.name;
+    EXPECT_GE(res.escapes, 1) << trap.name;
+  }
+}
+
+TEST(PotentialField, UpdateWithTheCallersCosSinIsTheSameStep) {
+  PotentialField a, b;
+  const World w = u_pocket();
+  for (int k = 0; k < 150; ++k) {
+    const double x = 0.01 * k, y = 0.1 * std::sin(0.05 * k), yaw = 0.3 * std::sin(0.07 * k);
+    const std::vector<ObstaclePoint> pts = sonar_points(w, x, y, yaw);
+    const Vec2 p(static_cast<float>(x), static_cast<float>(y));
+    const float yf = static_cast<float>(yaw);
+    const uint32_t t = static_cast<uint32_t>(k) * 20000u;
+    const uint8_t n = static_cast<uint8_t>(pts.size());
+    const FieldCommand ca = a.update(p, yf, Vec2(3.5f, 0.0f), pts.data(), n, t);
+    const FieldCommand cb = b.update(p, yf, std::cos(yf), std::sin(yf), Vec2(3.5f, 0.0f), pts.data(), n, t);
+    ASSERT_EQ(ca.mode, cb.mode) << k;
+    ASSERT_EQ(ca.speed_m_s, cb.speed_m_s) << k;
+    ASSERT_EQ(ca.heading_rad, cb.heading_rad) << k;
+    ASSERT_EQ(ca.force_m_s.x, cb.force_m_s.x) << k;
+  }
+  EXPECT_GT(a.memory_count(), 10);
+}

@@ -102,12 +102,12 @@ Json timing_json(Avr& avr, const Options& opt) {
   const char* names[2] = {"loop", "step"};
   for (int b = 0; b < 2; ++b) {
     Json w = Json::array(), all = Json::array();
-    for (const auto& p : avr.profile(b, true, 10)) w.push(fmt("%5.1f%% %s", 100.0 * p.second, demangle(p.first).c_str()));
+    for (const auto& p : avr.profile(b, true, 30)) w.push(fmt("%5.1f%% %s", 100.0 * p.second, demangle(p.first).c_str()));
     for (const auto& p : avr.profile(b, false, 10)) all.push(fmt("%5.1f%% %s", 100.0 * p.second, demangle(p.first).c_str()));
     t[names[b]]["profile_worst"] = w;
     t[names[b]]["profile_all"] = all;
     Json wi = Json::array(), ai = Json::array();
-    for (const auto& p : avr.inclusive_profile(b, true, 14)) wi.push(fmt("%5.1f%% %s", 100.0 * p.second, demangle(p.first).c_str()));
+    for (const auto& p : avr.inclusive_profile(b, true, 24)) wi.push(fmt("%5.1f%% %s", 100.0 * p.second, demangle(p.first).c_str()));
     for (const auto& p : avr.inclusive_profile(b, false, 14)) ai.push(fmt("%5.1f%% %s", 100.0 * p.second, demangle(p.first).c_str()));
     t[names[b]]["inclusive_worst"] = wi;
     t[names[b]]["inclusive_all"] = ai;

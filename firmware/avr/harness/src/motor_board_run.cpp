@@ -116,6 +116,10 @@ struct HostRecord {
 struct AvrStatus {
   double t_us;
   rover::link::StatusFrame s;
+  // The host MotorBoard's status after the frame this one acknowledges, looked up when the status
+  // arrives: the 8-bit sequence number wraps every 256 frames, so a later lookup would alias.
+  bool host_known;
+  HostRecord host;
 };
 
 }  // namespace
@@ -266,7 +270,7 @@ int run_motor_board(const Options& opt, Json& report) {
   };
   avr.after_us(1000.0, host_idle);
   auto on_status = [&](const uint8_t* b, size_t n) {
-    AvrStatus a{avr.now_us(), {}};
+    AvrStatus a{avr.now_us(), {}, false, {}};
     const DecodeStatus ds = rover::link::decode_status_frame(b, n, &a.s);
     // Before its first control step a board has no status to give (the bus reads 0xFF).
     if (ds != DecodeStatus::kOk && avr_status.empty()) {
@@ -280,6 +284,11 @@ int run_motor_board(const Options& opt, Json& report) {
         for (size_t i = 0; i < n; ++i) rejected_status_hex += fmt(" %02x", b[i]);
       }
       return;
+    }
+    const auto it = host_by_seq.find(a.s.ack_seq);
+    if (it != host_by_seq.end()) {
+      a.host_known = true;
+      a.host = it->second;
     }
     avr_status.push_back(a);
   };
@@ -493,12 +502,11 @@ int run_motor_board(const Options& opt, Json& report) {
   uint64_t avr_failsafe_late = 0;
   for (const auto& a : avr_status) {
     if (a.s.failsafe && a.t_us > 1.0e6) ++avr_failsafe_late;
-    auto it = host_by_seq.find(a.s.ack_seq);
-    if (it == host_by_seq.end() || a.t_us < 0.45e6) {
+    if (!a.host_known || a.t_us < 0.45e6) {
       ++unmatched;
       continue;
     }
-    const auto& h = it->second.status;
+    const auto& h = a.host.status;
     ++compared;
     const double dxy = std::max(std::fabs(a.s.x_m - h.x_m), std::fabs(a.s.y_m - h.y_m));
     const double dyaw = std::fabs(wrap(a.s.yaw_rad - h.yaw_rad));

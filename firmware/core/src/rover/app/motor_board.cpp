@@ -299,39 +299,41 @@ void MotorBoard::handle_frame(uint32_t now_us, const uint8_t* bytes, uint16_t si
     _link.record(link::DecodeStatus::kBadLength, 0);
     return;
   }
-  link::FrameType type;
-  uint8_t seq = 0;
-  const link::DecodeStatus checked = link::check_frame(bytes, size, &type, &seq);
-  if (checked != link::DecodeStatus::kOk) {
-    _link.record(checked, 0);
-    return;
-  }
   // A repeated sequence number is an intact copy of a frame already used (a re-sent transfer): it
   // proves nothing about the sender being alive now and must not be integrated twice.
-  const bool duplicate = _link.has_seq() && _link.last_seq() == seq;
-  if (type == link::FrameType::kSensor) {
-    link::SensorFrame f;
-    const link::DecodeStatus st = link::decode_sensor_frame(bytes, size, &f);
+  // Decoding as a sensor frame first, not link::check_frame() and then the decoder: both check the
+  // CRC, and the sensor frame (every 20 ms) is then checked once (~0.1 ms on the AVR). The
+  // statuses recorded are the same: the decoders run check_frame() and then compare the type.
+  link::SensorFrame f;
+  link::DecodeStatus st = link::decode_sensor_frame(bytes, size, &f);
+  if (st == link::DecodeStatus::kOk) {
+    const bool duplicate = _link.has_seq() && _link.last_seq() == f.seq;
     _link.record(st, f.seq);
-    if (st == link::DecodeStatus::kOk && !duplicate) on_sensor_frame(now_us, f);
-  } else if (type == link::FrameType::kGps) {
-    link::GpsFrame g;
-    const link::DecodeStatus st = link::decode_gps_frame(bytes, size, &g);
-    _link.record(st, g.seq);
-    if (st == link::DecodeStatus::kOk && !duplicate) {
-      // A fix that arrives after this tick's control step (or behind deferred work) waits for a
-      // later tick: the observer sees the same sequence of updates (the next prediction comes
-      // with the next sensor frame) and no tick carries both the control step and the GPS update.
-      if (_out.control_ran || deferred_pending()) {
-        if (_gps_pending) finish_deferred();  // two fixes queued: keep their order
-        _pending_gps = g;
-        _gps_pending = true;
-      } else {
-        on_gps_frame(g);
-      }
-    }
+    if (!duplicate) on_sensor_frame(now_us, f);
+    return;
+  }
+  if (st != link::DecodeStatus::kBadType) {
+    _link.record(st, 0);
+    return;
+  }
+  link::GpsFrame g;
+  st = link::decode_gps_frame(bytes, size, &g);
+  if (st != link::DecodeStatus::kOk) {
+    _link.record(st, 0);  // kBadType: e.g. our own status frame echoed back
+    return;
+  }
+  const bool duplicate = _link.has_seq() && _link.last_seq() == g.seq;
+  _link.record(st, g.seq);
+  if (duplicate) return;
+  // A fix that arrives after this tick's control step (or behind deferred work) waits for a later
+  // tick: the observer sees the same sequence of updates (the next prediction comes with the next
+  // sensor frame) and no tick carries both the control step and the GPS update.
+  if (_out.control_ran || deferred_pending()) {
+    if (_gps_pending) finish_deferred();  // two fixes queued: keep their order
+    _pending_gps = g;
+    _gps_pending = true;
   } else {
-    _link.record(link::DecodeStatus::kBadType, 0);  // e.g. our own status frame echoed back
+    on_gps_frame(g);
   }
 }
 
@@ -399,8 +401,9 @@ void MotorBoard::odometry(const link::SensorFrame& f) {
   ++_acc_frames;
   const uint8_t every = _params.odometry_every_frames > 0 ? _params.odometry_every_frames : 1u;
   if (_acc_frames < every) return;
-  const float v_m_s = 0.5f * (_acc_left_m + _acc_right_m) / _acc_dt_s;
-  const float yaw_rate = _acc_yaw_rad / _acc_dt_s;
+  const float inv_dt = 1.0f / _acc_dt_s;  // one division for both rates (~30 us each on the AVR)
+  const float v_m_s = 0.5f * (_acc_left_m + _acc_right_m) * inv_dt;
+  const float yaw_rate = _acc_yaw_rad * inv_dt;
   observer_predict(v_m_s, yaw_rate, _acc_dt_s);
   observer_heading(f);
   _acc_left_m = _acc_right_m = _acc_yaw_rad = _acc_dt_s = 0.0f;
@@ -422,8 +425,9 @@ void MotorBoard::control_step(uint32_t now_us, const link::SensorFrame& f, float
   m.yaw_rad = pose().yaw_rad;
   m.yaw_rate_rad_s = f.yaw_rate_rad_s;
   const float r = _cascade.params().allocation.wheel_radius_m;
-  m.wheel_left_rad_s = r > 0.0f ? f.v_left_m_s / r : 0.0f;
-  m.wheel_right_rad_s = r > 0.0f ? f.v_right_m_s / r : 0.0f;
+  const float inv_r = r > 0.0f ? 1.0f / r : 0.0f;
+  m.wheel_left_rad_s = f.v_left_m_s * inv_r;
+  m.wheel_right_rad_s = f.v_right_m_s * inv_r;
   _control = _cascade.update(sp, m, dt_s);
   _out.left = to_side(_control.left);
   _out.right = to_side(_control.right);
@@ -441,7 +445,11 @@ control::CascadeSetpoint MotorBoard::target_guidance(uint32_t now_us, const link
   // sensing::sonar_world_point() with the yaw's cos/sin once per step for the echoes and the
   // guidance, and the mounts' from the constructor: it makes 12 transcendental calls for three
   // echoes (~1.3 ms on the AVR). Echo = p + R(yaw) (mount offset + range (cos, sin)(mount yaw)).
-  const float c = cosf(pose_now.yaw_rad), s = sinf(pose_now.yaw_rad);
+  float c, s;
+  if (_config.observer != link::ObserverKind::kEkf || !_ekf.heading_cos_sin(&c, &s)) {
+    c = cosf(pose_now.yaw_rad);
+    s = sinf(pose_now.yaw_rad);
+  }
   guidance::ObstaclePoint points[sensing::kSonarCount];
   uint8_t n = 0;
   for (uint8_t k = 0; k < sensing::kSonarCount; ++k) {

@@ -133,8 +133,8 @@ const char* guidance_state_name(link::Mode mode, uint8_t guidance_state);
 const char* guidance_state_name_flash(link::Mode mode, uint8_t guidance_state);
 
 /// RAM budget of one MotorBoard on the ATmega2560 (8 KB shared with the stack, Wire, Serial, LCD):
-/// motor_board.cpp static_asserts it when compiled by avr-g++. Measured (avr-g++ 5.4 -Os): 1884 bytes,
-/// of which PotentialField 575, Cascade 474, the four observers 323, LineFollower 84 [bytes].
+/// motor_board.cpp static_asserts it when compiled by avr-g++. Measured (avr-g++ 5.4 -Os): 1915 bytes,
+/// of which PotentialField 501, Cascade 504, the four observers 345, LineFollower 85 [bytes].
 constexpr size_t kMotorBoardRamBudget = 2048;
 
 /// The motor board: link checks and failsafe, observer, guidance, cascade, status frame, LCD.

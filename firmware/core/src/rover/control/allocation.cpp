@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "rover/control/allocation.h"
 
+#include <math.h>
+
 #include "rover/util/float_bits.h"
 #include "rover/util/scalar.h"
 
@@ -15,19 +17,19 @@ WheelSpeeds Allocator::allocate(float speed_m_s, float yaw_rate_rad_s) const {
     return out;
   }
   const float turn_gain = _turn_gain;  // (rad/s wheel) per (rad/s yaw)
-  float mean = speed_m_s / p.wheel_radius_m;
+  float mean = speed_m_s * _inv_radius;
   float half_diff = turn_gain * yaw_rate_rad_s;  // right minus left, halved (default sign)
 
   if (p.variant == AllocationVariant::kDefault) {
     const float w_max = util::max_of(p.wheel_speed_max_rad_s, 0.0f);
-    if (util::abs_of(half_diff) > w_max) {
+    if (fabsf(half_diff) > w_max) {
       // Even a pivot cannot turn this fast: pivot at the limit.
       out.limited = true;
       half_diff = util::sign_of(half_diff) * w_max;
       mean = 0.0f;
     } else {
-      const float mean_max = w_max - util::abs_of(half_diff);
-      if (util::abs_of(mean) > mean_max) {
+      const float mean_max = w_max - fabsf(half_diff);
+      if (fabsf(mean) > mean_max) {
         out.limited = true;
         mean = util::sign_of(mean) * mean_max;
       }
@@ -39,7 +41,7 @@ WheelSpeeds Allocator::allocate(float speed_m_s, float yaw_rate_rad_s) const {
     out.right_rad_s = mean - half_diff;
   }
   out.speed_m_s = mean * p.wheel_radius_m;
-  out.yaw_rate_rad_s = turn_gain > 0.0f ? half_diff / turn_gain : 0.0f;
+  out.yaw_rate_rad_s = turn_gain > 0.0f ? half_diff * _inv_turn_gain : 0.0f;
   return out;
 }
 

@@ -41,8 +41,7 @@ struct WheelSpeeds {
 /// Skid-steer allocation and its forward kinematics.
 class Allocator {
  public:
-  explicit Allocator(const AllocationParams& params = AllocationParams())
-      : _params(params), _turn_gain(turn_gain(params)) {}
+  explicit Allocator(const AllocationParams& params = AllocationParams()) { set_params(params); }
 
   /// Wheel speeds for body speed v [m/s] and CCW yaw rate [rad/s]. Over the limit the speed is reduced
   /// first (keeping the turn); only if v = 0 is not enough is the turn scaled down too.
@@ -55,15 +54,17 @@ class Allocator {
   const AllocationParams& params() const { return _params; }
   void set_params(const AllocationParams& params) {
     _params = params;
-    _turn_gain = turn_gain(params);
+    _turn_gain = params.alpha * params.track_m / (2.0f * params.wheel_radius_m);
+    _inv_radius = 1.0f / params.wheel_radius_m;
+    _inv_turn_gain = 1.0f / _turn_gain;
   }
 
  private:
-  /// alpha B / (2 r): wheel rad/s per yaw rad/s (kept: a division per step on the AVR).
-  static float turn_gain(const AllocationParams& p) { return p.alpha * p.track_m / (2.0f * p.wheel_radius_m); }
-
   AllocationParams _params;
-  float _turn_gain{0.0f};
+  // Derived from _params once: each would be a float division per step (~30 us on the AVR).
+  float _turn_gain{0.0f};      ///< alpha B / (2 r): wheel rad/s per yaw rad/s
+  float _inv_radius{0.0f};     ///< 1 / r [1/m]
+  float _inv_turn_gain{0.0f};  ///< 1 / _turn_gain
 };
 
 }  // namespace control

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "rover/control/cascade.h"
 
+#include <math.h>
+
 #include "rover/math/angle.h"
 #include "rover/util/float_bits.h"
 #include "rover/util/scalar.h"
@@ -78,7 +80,8 @@ Cascade::Cascade(const CascadeParams& params)
       _heading(params.heading),
       _left(params.wheel),
       _right(params.wheel),
-      _loss_rad_s(loss_rad_s(params)) {}
+      _loss_rad_s(loss_rad_s(params)),
+      _inv_k_omega(1.0f / params.k_omega_rad_s_v) {}
 
 void Cascade::set_params(const CascadeParams& params) {
   _params = params;
@@ -88,6 +91,7 @@ void Cascade::set_params(const CascadeParams& params) {
   _left.set_params(params.wheel);
   _right.set_params(params.wheel);
   _loss_rad_s = loss_rad_s(params);
+  _inv_k_omega = 1.0f / params.k_omega_rad_s_v;
 }
 
 void Cascade::reset() {
@@ -106,15 +110,15 @@ float Cascade::loss_rad_s(const CascadeParams& p) {
 float Cascade::feedforward_pwm(float wheel_speed_rad_s) const {
   const CascadeParams& p = _params;
   if (!util::is_finite_bits(wheel_speed_rad_s) || !(p.k_omega_rad_s_v > 0.0f)) return 0.0f;
-  const float mag = util::abs_of(wheel_speed_rad_s);
+  const float mag = fabsf(wheel_speed_rad_s);
   if (mag < p.stop_wheel_speed_rad_s) return 0.0f;
-  const float volts = (mag + _loss_rad_s) / p.k_omega_rad_s_v;
+  const float volts = (mag + _loss_rad_s) * _inv_k_omega;
   return util::sign_of(wheel_speed_rad_s) * _pwm_map.pwm_for_voltage(volts);
 }
 
 SideCommand Cascade::side_step(Pid* pid, float wheel_cmd_rad_s, float wheel_meas_rad_s, float dt_s) {
   SideCommand out;
-  if (util::abs_of(wheel_cmd_rad_s) < _params.stop_wheel_speed_rad_s) {
+  if (fabsf(wheel_cmd_rad_s) < _params.stop_wheel_speed_rad_s) {
     // A stop request: brake rather than let the integrator hunt around zero speed.
     pid->reset();
     return out;
@@ -123,7 +127,7 @@ SideCommand Cascade::side_step(Pid* pid, float wheel_cmd_rad_s, float wheel_meas
   const float u = pid->update(wheel_cmd_rad_s, wheel_meas_rad_s, dt_s, ff);
   out.command_pwm = u;
   out.feedforward_pwm = ff;
-  const float mag = util::min_of(util::abs_of(u), PwmMap::kPwmMax);
+  const float mag = util::min_of(static_cast<float>(fabsf(u)), PwmMap::kPwmMax);
   out.direction = u < 0.0f ? MotorDirection::kBackward : MotorDirection::kForward;
   // Inside the dead band the motor gets 0 V anyway; say so instead of sending a useless duty cycle.
   // The integrator keeps running, so a small set-point still ends up above the band.

@@ -134,8 +134,9 @@ class Cascade {
   Pid _heading;
   Pid _left;
   Pid _right;
-  /// loss_rad_s(_params), kept because the feed-forward runs twice per step (a division each).
-  float _loss_rad_s{0.0f};
+  // Derived from _params once: the feed-forward runs twice per step, a division each (~30 us on the AVR).
+  float _loss_rad_s{0.0f};   ///< loss_rad_s(_params) [rad/s]
+  float _inv_k_omega{0.0f};  ///< 1 / k_omega_rad_s_v [V s/rad]
 };
 
 }  // namespace control

@@ -11,8 +11,7 @@ float Pid::update(float setpoint, float measurement, float dt_s, float feedforwa
   if (!(dt_s > 0.0f) || !util::is_finite_bits(setpoint) || !util::is_finite_bits(measurement)) return _output;
   // The measurement's rate feeds only the derivative term (and its filter): without them (the wheel
   // PI) the division is skipped, ~30 us per wheel and step on the AVR.
-  const bool rate_used = !_params.derivative_on_error && (_params.kd != 0.0f || _params.derivative_filter_s > 0.0f);
-  const float rate = rate_used && _has_prev_measurement ? (measurement - _prev_measurement) / dt_s : 0.0f;
+  const float rate = _rate_used && _has_prev_measurement ? (measurement - _prev_measurement) / dt_s : 0.0f;
   _prev_measurement = measurement;
   _has_prev_measurement = true;
   return update_error(setpoint - measurement, rate, dt_s, feedforward);
@@ -39,7 +38,7 @@ float Pid::update_error(float error, float measurement_rate, float dt_s, float f
   } else {
     d_input = -measurement_rate;
   }
-  if (p.derivative_filter_s > 0.0f && _has_prev_error) {
+  if (_filtered && _has_prev_error) {
     _rate_filtered += (d_input - _rate_filtered) * (dt_s / (p.derivative_filter_s + dt_s));
   } else {
     _rate_filtered = d_input;
@@ -56,11 +55,14 @@ float Pid::update_error(float error, float measurement_rate, float dt_s, float f
   // Conditional integration: integrate unless that would push further into the active clamp.
   const bool pushing_up = unclamped > p.out_max && increment > 0.0f;
   const bool pushing_down = unclamped < p.out_min && increment < 0.0f;
-  if (!p.anti_windup || !(pushing_up || pushing_down)) _integral = candidate;
+  const bool integrate = !p.anti_windup || !(pushing_up || pushing_down);
+  if (integrate) _integral = candidate;
 
-  const float total = feedforward + p_term + _integral + d_term;
-  _output = util::clamp(total, p.out_min, p.out_max);
-  _saturated = total > p.out_max || total < p.out_min;
+  // The same sum as `unclamped` when the candidate was taken (most steps): not added up again.
+  const float total = integrate ? unclamped : feedforward + p_term + _integral + d_term;
+  const bool below = total < p.out_min, above = p.out_max < total;
+  _output = below ? p.out_min : (above ? p.out_max : total);  // util::clamp, sharing the tests
+  _saturated = above || below;
   return _output;
 }
 

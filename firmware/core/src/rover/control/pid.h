@@ -32,7 +32,7 @@ struct PidParams {
 /// Discrete PID, rectangular integration, time step passed in.
 class Pid {
  public:
-  explicit Pid(const PidParams& params = PidParams()) : _params(params) {}
+  explicit Pid(const PidParams& params = PidParams()) { set_params(params); }
 
   /// Error = setpoint - measurement; derivative from successive measurements (first call: D = 0).
   float update(float setpoint, float measurement, float dt_s, float feedforward = 0.0f);
@@ -53,10 +53,17 @@ class Pid {
   /// True when the last output was clamped.
   bool saturated() const { return _saturated; }
   const PidParams& params() const { return _params; }
-  void set_params(const PidParams& params) { _params = params; }
+  void set_params(const PidParams& params) {
+    _params = params;
+    _filtered = params.derivative_filter_s > 0.0f;
+    _rate_used = !params.derivative_on_error && (params.kd != 0.0f || _filtered);
+  }
 
  private:
   PidParams _params;
+  // From _params, so that a step does not compare parameters (a float comparison is ~4 us on the AVR).
+  bool _filtered{false};   ///< derivative_filter_s > 0
+  bool _rate_used{false};  ///< update() needs the measurement's rate (derivative on the measurement)
   float _integral{0.0f};
   float _output{0.0f};
   float _rate_filtered{0.0f};

@@ -39,6 +39,7 @@ void Ekf::reset(const Pose& pose, float sigma_m, float sigma_yaw_rad) {
   const float sp = sigma_m > 0.0f ? sigma_m : _params.initial_sigma_m;
   const float sy = sigma_yaw_rad > 0.0f ? sigma_yaw_rad : _params.initial_sigma_yaw_rad;
   _pending.active = false;
+  _pending.trig_valid = false;
   _gamma = Mat3::zeros();
   _gamma(0, 0) = square(sp);
   _gamma(1, 1) = square(sp);
@@ -74,6 +75,8 @@ void Ekf::predict(float v_m_s, float yaw_rate_rad_s, float dt_s) {
   _pending.c = c;
   _pending.s = s;
   _pending.active = true;
+  _pending.rest_rad = t * yaw_rate_rad_s - half;
+  _pending.trig_valid = true;
 
   _x(0, 0) += tv * c;
   _x(1, 0) += tv * s;
@@ -177,8 +180,21 @@ Ekf::UpdateResult Ekf::update_rows(const uint8_t* idx, const float* y, const flo
   return UpdateResult::kAccepted;
 }
 
+bool Ekf::heading_cos_sin(float* cos_yaw, float* sin_yaw) const {
+  const float r = _pending.rest_rad;
+  if (!_pending.trig_valid || !(util::abs_of(r) < 0.25f)) return false;
+  // cos/sin of the small rest by their series (to r^4 / r^5: below 1e-8 for |r| < 0.25).
+  const float r2 = r * r;
+  const float cr = 1.0f + r2 * (-0.5f + r2 * (1.0f / 24.0f));
+  const float sr = r * (1.0f + r2 * (-1.0f / 6.0f + r2 * (1.0f / 120.0f)));
+  *cos_yaw = _pending.c * cr - _pending.s * sr;
+  *sin_yaw = _pending.s * cr + _pending.c * sr;
+  return true;
+}
+
 Ekf::UpdateResult Ekf::update(uint8_t rows, const float y[3], const float sigma[3]) {
   settle();
+  _pending.trig_valid = false;  // the update moves the heading
   uint8_t idx[3];
   float yy[3];
   float var[3];

@@ -89,6 +89,10 @@ class Ekf {
   void settle() const;
   /// True while the last predict()'s covariance propagation is still to be done.
   bool unsettled() const { return _pending.active; }
+  /// cos and sin of the current heading estimate, when predict() left them cheap to get (from its
+  /// mid-step cos/sin, turned by the rest of the step); false (and nothing written) after an update
+  /// or reset: the caller then computes them. Saves two transcendental calls (~0.25 ms on the AVR).
+  bool heading_cos_sin(float* cos_yaw, float* sin_yaw) const;
   /// Squared Mahalanobis distance of the last innovation (accepted or not).
   float last_innovation_chi2() const { return _last_chi2; }
   const ObserverStatus& status() const { return _status; }
@@ -106,6 +110,10 @@ class Ekf {
     float c{1.0f};   ///< cos, sin of the mid-step heading
     float s{0.0f};
     bool active{false};
+    /// Heading advance from the mid-step heading to the predicted one [rad].
+    float rest_rad{0.0f};
+    /// c, s and rest_rad describe the current heading (no update since the prediction).
+    bool trig_valid{false};
   };
 
   Params _params;

@@ -152,6 +152,8 @@ void PotentialField::derive() {
   d.inv_influence = 1.0f / P.influence_distance_m;
   d.inv_unseen_influence = 1.0f / P.unseen_influence_distance_m;
   d.other_sq_mm2 = P.follow_distance_m * P.follow_distance_m * (kMmPerM * kMmPerM);
+  d.clearance_span_m = P.slow_clearance_m - P.stop_clearance_m;
+  d.inv_clearance_span = 1.0f / d.clearance_span_m;
 }
 
 void PotentialField::reset() {
@@ -255,7 +257,10 @@ bool PotentialField::frame_for(const Vec2& p, float c, float s, ScanFrame* fr) {
   return true;
 }
 
-void PotentialField::remember(int16_t x_mm, int16_t y_mm, uint32_t now_us) {
+// The memory loops are kept out of line (noinline): inlined into step() they would share its
+// large stack frame, where avr-gcc reaches every variable through a 4-instruction offset (the
+// update was ~10 % slower on the AVR).
+__attribute__((noinline)) void PotentialField::remember(int16_t x_mm, int16_t y_mm, uint32_t now_us) {
   const int16_t lim = _derived.spacing_mm;
   uint8_t free_slot = kMemorySize;
   uint8_t oldest = 0;
@@ -284,7 +289,7 @@ void PotentialField::remember(int16_t x_mm, int16_t y_mm, uint32_t now_us) {
   _memory[slot].used = true;
 }
 
-void PotentialField::forget_old(uint32_t now_us) {
+__attribute__((noinline)) void PotentialField::forget_old(uint32_t now_us) {
   const Derived& d = _derived;
   if (d.forget_never) return;
   for (uint8_t i = 0; i < kMemorySize; ++i) {
@@ -293,7 +298,7 @@ void PotentialField::forget_old(uint32_t now_us) {
   }
 }
 
-void PotentialField::scan_memory(const ScanFrame& fr, const Corridor* corridor, MemoryScan* out) const {
+__attribute__((noinline)) void PotentialField::scan_memory(const ScanFrame& fr, const Corridor* corridor, MemoryScan* out) const {
   // One pass for every consumer; body frame by the Q14 rotation, no float or trig per point.
   // The sonars' field is |bearing| <= pi/4 ahead, i.e. ahead > 0 and |left| <= ahead.
   const int32_t half_q = _derived.half_width_q;
@@ -528,26 +533,8 @@ FieldCommand PotentialField::step(const Vec2& position_m, float yaw_rad, float c
   ScanFrame fr;
   frame_for(p, cos_yaw, sin_yaw, &fr);
   forget_old(now_us);
-  const float half = P.corridor_half_width_m;
-  // Echoes farther than this cannot be in the corridor closer than slow_clearance_m.
-  const float clear_sq = 1.01f * (util::square(P.slow_clearance_m) + util::square(half));
   float clearance = FLT_MAX;
-  for (uint8_t i = 0; i < n; ++i) {
-    const Vec2 v = pts[i].position_m - p;
-    const float v_sq = v.norm_sq();
-    if (fr.valid && v_sq <= _derived.memory_range_sq_m2) {
-      remember(static_cast<int16_t>(fr.x_mm + round_small(v.x * kMmPerM)),
-               static_cast<int16_t>(fr.y_mm + round_small(v.y * kMmPerM)), now_us);
-    }
-    f += repulsion_default(-v, v_sq);
-    if (v_sq < clear_sq) {
-      // Swept corridor: body frame x forward, y left.
-      if (util::abs_of(v.y * fr.c - v.x * fr.s) < half) {
-        const float ahead = v.x * fr.c + v.y * fr.s;
-        if (ahead > 0.0f) clearance = util::min_of(clearance, ahead);
-      }
-    }
-  }
+  absorb_echoes(pts, n, p, fr, now_us, &f, &clearance);
   // The leave test of an escape (below) needs the corridor to the target: tested in the same scan.
   Corridor corridor;
   const bool leave_check = _mode == FieldMode::kEscape && d < _hit_distance_m - P.leave_margin_m;
@@ -627,14 +614,36 @@ FieldCommand PotentialField::step(const Vec2& position_m, float yaw_rad, float c
   if (scan.clearance_q != Nearest::kNone) {
     clearance = util::min_of(clearance, static_cast<float>(scan.clearance_q) * kMPerQ);
   }
-  const float span = P.slow_clearance_m - P.stop_clearance_m;
-  if (span > 0.0f && clearance < P.slow_clearance_m) {
-    speed *= util::max_of(0.0f, (clearance - P.stop_clearance_m) / span);
+  if (_derived.clearance_span_m > 0.0f && clearance < P.slow_clearance_m) {
+    speed *= util::max_of(0.0f, (clearance - P.stop_clearance_m) * _derived.inv_clearance_span);
   }
   if (P.turn_slowdown) speed *= util::max_of(0.0f, turn);
   cmd.speed_m_s = speed;
   cmd.mode = _mode;
   return cmd;
+}
+
+__attribute__((noinline)) void PotentialField::absorb_echoes(const ObstaclePoint* pts, uint8_t n, const Vec2& p,
+                                                            const ScanFrame& fr, uint32_t now_us, Vec2* f,
+                                                            float* clearance) {
+  // Each echo once: into the memory, its repulsion, the swept corridor ahead (body frame x
+  // forward, y left). Out of line for the same reason as the memory loops.
+  const float half = _params.corridor_half_width_m;
+  // Echoes farther than this cannot be in the corridor closer than slow_clearance_m.
+  const float clear_sq = 1.01f * (util::square(_params.slow_clearance_m) + util::square(half));
+  for (uint8_t i = 0; i < n; ++i) {
+    const Vec2 v = pts[i].position_m - p;
+    const float v_sq = v.norm_sq();
+    if (fr.valid && v_sq <= _derived.memory_range_sq_m2) {
+      remember(static_cast<int16_t>(fr.x_mm + round_small(v.x * kMmPerM)),
+               static_cast<int16_t>(fr.y_mm + round_small(v.y * kMmPerM)), now_us);
+    }
+    *f += repulsion_default(-v, v_sq);
+    if (v_sq < clear_sq && util::abs_of(v.y * fr.c - v.x * fr.s) < half) {
+      const float ahead = v.x * fr.c + v.y * fr.s;
+      if (ahead > 0.0f) *clearance = util::min_of(*clearance, ahead);
+    }
+  }
 }
 
 bool PotentialField::reached_check(float d, float yaw_rad, uint32_t now_us, FieldCommand* cmd) {

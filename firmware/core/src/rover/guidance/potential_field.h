@@ -259,6 +259,8 @@ class PotentialField {
     float inv_influence{0.0f};         ///< 1 / influence_distance_m [1/m]
     float inv_unseen_influence{0.0f};  ///< 1 / unseen_influence_distance_m [1/m]
     float other_sq_mm2{0.0f};          ///< follow_distance_m^2 [mm^2]
+    float clearance_span_m{0.0f};      ///< slow_clearance_m - stop_clearance_m [m]
+    float inv_clearance_span{0.0f};    ///< its reciprocal [1/m]
   };
 
   void derive();
@@ -271,6 +273,8 @@ class PotentialField {
                     float distance_m, uint32_t now_us);
   math::Vec2 follow_direction(const MemoryScan& scan, const ScanFrame& fr) const;
   math::Vec2 unseen_repulsion(const MemoryScan& scan) const;
+  void absorb_echoes(const ObstaclePoint* pts, uint8_t n, const math::Vec2& p, const ScanFrame& fr, uint32_t now_us,
+                     math::Vec2* f, float* clearance);
   math::Vec2 attraction_of(const math::Vec2& to_target, float distance_m) const;
   math::Vec2 repulsion_default(const math::Vec2& r, float norm_sq) const;
   bool reached_check(float distance_m, float yaw_rad, uint32_t now_us, FieldCommand* cmd);
