@@ -2,8 +2,9 @@
 
 One report (built if needed, a few simulated seconds per board) is shared by the tests: sizes
 against the budgets, the stack headroom, the sensor board's 20 ms frame period and 5 ms worst loop,
-the motor board's 5 ms worst control step with the EKF and the potential field, and the harness's
-checks of what the boards produced against the host build of the core. The harness's own
+the motor board's 5 ms worst control step with the EKF and the potential field (among two posts and
+in a U pocket that makes it escape), and the harness's checks of what the boards produced against
+the host build of the core. The harness's own
 self-test firmware (firmware/avr/harness/testfw) checks the emulation itself.
 """
 
@@ -66,14 +67,24 @@ def test_sensor_board_frame_period_and_loop(report):
         "worst loop() spent its time in: " + "; ".join(s["profile_worst_loop"])
 
 
-@pytest.mark.xfail(strict=False, reason="issue 4 open: the motor board's worst control step is ~7.6-9.5 ms "
-                   "at 16 MHz (target 5 ms), mostly PotentialField::update and float software arithmetic; "
-                   "see the report's profile_worst_step")
 def test_motor_board_control_step(report):
     s = report["motor_board"]
     assert s["commands"] == ["observer ekf", "env outdoor"]
+    # Both worlds ran: the worst is the worse of the two (the pocket makes the guidance escape).
+    worlds = s["control_step_worst_by_world_us"]
+    assert set(worlds) == {"posts", "pocket"}
+    assert s["control_step_worst_us"] == max(worlds.values())
     assert s["control_step_worst_us"] <= 5000.0, \
         "worst control step spent its time in: " + "; ".join(s["profile_worst_step"])
+
+
+def test_motor_board_escapes_the_pocket_like_the_host_core(report):
+    # The pocket runs exercise the escape on the AVR; in lockstep every status and pin state
+    # matches the host MotorBoard's.
+    checks = {c["name"]: c for c in report["motor_board"]["checks"]}
+    for name in ("pocket_lockstep_status_vs_host_motorboard",
+                 "pocket_lockstep_shield_pins_vs_host_motorboard", "pocket_drives"):
+        assert checks[name]["ok"], checks[name]["detail"]
 
 
 @pytest.mark.parametrize("board", firmware.BOARDS)

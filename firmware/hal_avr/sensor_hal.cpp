@@ -6,6 +6,7 @@
 #include <avr/pgmspace.h>
 
 #include <new>
+#include <string.h>
 
 #include "hal_avr/board_pins.h"
 #include "hal_avr/boot_config.h"
@@ -205,8 +206,25 @@ void SensorHal::read(uint32_t now_us, app::SensorInputs* in) {
 void SensorHal::write(uint32_t now_us, const app::SensorOutputs& out) {
   if (out.fire_sonar) sonars_fire(out.sonar_to_fire, now_us);
   if (out.sensor_frame_fresh) _link.send(out.sensor_frame, out.sensor_frame_size);
-  if (out.gps_frame_fresh) _link.send(out.gps_frame, out.gps_frame_size);
-  if (out.sensor_frame_fresh) _link.request_status();
+  // Everything else in the second half of the frame period, when the motor board is done with
+  // the frame (link::kStatusReadDelayUs): a GPS frame from the first half waits for it.
+  if (out.sensor_frame_fresh) {
+    _status_read_due = true;
+    _status_read_due_us = now_us + link::kStatusReadDelayUs;
+  }
+  if (out.gps_frame_fresh && out.gps_frame_size <= sizeof _gps_frame) {
+    memcpy(_gps_frame, out.gps_frame, out.gps_frame_size);
+    _gps_frame_size = out.gps_frame_size;
+  }
+  const bool second_half = !_status_read_due || static_cast<int32_t>(now_us - _status_read_due_us) >= 0;
+  if (_gps_frame_size > 0 && second_half) {
+    _link.send(_gps_frame, _gps_frame_size);
+    _gps_frame_size = 0;
+  }
+  if (_status_read_due && second_half) {
+    _status_read_due = false;
+    _link.request_status();
+  }
   if (out.log_fresh) {
     serial_log_offer(out.log_line, out.log_size);
 #if ROVER_ENABLE_SD

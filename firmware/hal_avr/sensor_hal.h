@@ -49,6 +49,10 @@ class SensorHal {
   uint32_t _next_lcd_us{0};
   uint32_t _last_status_us{0};
   bool _have_status{false};
+  uint32_t _status_read_due_us{0};  // link::kStatusReadDelayUs after the last sensor frame
+  bool _status_read_due{false};
+  uint8_t _gps_frame[link::kGpsFrameSize]{};  // a GPS frame held until then
+  uint8_t _gps_frame_size{0};
   bool _sd_ok{false};
   uint8_t _sd_status{0};  // last sd::FatStatus other than kOk
   uint32_t _loops{0};

@@ -76,7 +76,6 @@ void LinkChannel::send(std::uint64_t now_us, const std::uint8_t* bytes, std::siz
       ++_stats.bytes_corrupted;
       f.corrupted = true;
     }
-    if (f.corrupted) ++_stats.corrupted;
   }
 }
 
@@ -86,6 +85,9 @@ bool LinkChannel::receive(std::uint64_t now_us, LinkFrame* out) {
   _head = (_head + 1) % kCapacity;
   --_count;
   ++_stats.delivered;
+  // Counted on delivery, not when sent: a corrupted frame still in flight when a run ends never
+  // reached a board, so no board could have rejected (or accepted) it.
+  if (out->corrupted) ++_stats.corrupted;
   return true;
 }
 

@@ -394,9 +394,15 @@ TEST(MotorBoard, LcdShowsModeStateAndDistance) {
   Stream s;
   uint32_t t = 100000;
   int updates = 0;
-  for (int i = 0; i < 19; ++i) updates += send(&board, t += 20000, s.next()).lcd_fresh ? 1 : 0;
-  EXPECT_EQ(updates, 1);  // the 250 ms slot, in the tick at 260 ms
-  const MotorOutputs& out = send(&board, 500000, s.next());  // the 500 ms slot
+  // The loop ticks between frames too: the display is refreshed in such a tick, never in one that
+  // ran the control step.
+  for (int i = 0; i < 19; ++i) {
+    EXPECT_FALSE(send(&board, t += 20000, s.next()).lcd_fresh) << t;
+    updates += idle(&board, t + 1000).lcd_fresh ? 1 : 0;
+  }
+  EXPECT_EQ(updates, 1);  // the 250 ms slot, in the idle tick at 261 ms
+  EXPECT_FALSE(send(&board, 500000, s.next()).lcd_fresh);  // the 500 ms slot ...
+  const MotorOutputs& out = idle(&board, 501000);           // ... one loop pass later
   ASSERT_TRUE(out.lcd_fresh);
   EXPECT_EQ(std::string(out.lcd_line1), "TGT DR attract  ");
   EXPECT_EQ(std::string(out.lcd_line2), "0.0,0.0 d4.00   ");
@@ -410,6 +416,17 @@ TEST(MotorBoard, LcdShowsModeStateAndDistance) {
   app::format_lcd(st, 0x5, l1, l2);
   EXPECT_EQ(std::string(l2), "IR 101 -12.3,5.0");
   EXPECT_EQ(std::string(l1).substr(0, 8), "LIN EKF ");
+}
+
+TEST(MotorBoard, LcdIsRefreshedWhenEveryTickCarriesAFrame) {
+  // Without idle ticks the refresh still comes, a period late at most.
+  MotorBoard board;
+  idle(&board, 0);
+  Stream s;
+  uint32_t t = 0;
+  int updates = 0;
+  for (int i = 0; i < 100; ++i) updates += send(&board, t += 20000, s.next()).lcd_fresh ? 1 : 0;
+  EXPECT_GE(updates, 3);  // 2 s at 4 Hz would be 8; every other slot at worst
 }
 
 TEST(MotorBoard, SerialCommandReconfiguresAndRestarts) {

@@ -45,3 +45,27 @@ TEST(PwmMap, InverseSaturates) {
   EXPECT_EQ(map.pwm_for_voltage(map.min_voltage() * 0.5f), 0.0f);
   EXPECT_EQ(map.pwm_for_voltage(50.0f), 255.0f);
 }
+
+TEST(PwmMap, InverseBetweenWholeCountsWithinTheTableError) {
+  // Fractional commands too: the inverse table's interpolation error is 0.07 counts here.
+  const PwmMap map;
+  for (int k = 0; k <= 2000; ++k) {
+    const float u = 55.0f + 0.1f * static_cast<float>(k);
+    EXPECT_NEAR(map.pwm_for_voltage(map.voltage(u)), u, 0.075f) << "at pwm " << u;
+  }
+}
+
+TEST(PwmMap, LinearMapInvertsExactly) {
+  rover::control::PwmMapParams p;
+  p.dead_band_pwm = 20.0f;
+  p.c4 = p.c3 = p.c2 = 0.0f;
+  p.c1 = 0.04f;
+  p.c0 = 0.0f;
+  const PwmMap map(p);
+  EXPECT_NEAR(map.min_voltage(), 0.8f, 1e-6f);
+  EXPECT_NEAR(map.max_voltage(), 10.2f, 1e-5f);
+  for (int u = 20; u <= 255; u += 5) {
+    EXPECT_NEAR(map.pwm_for_voltage(0.04f * static_cast<float>(u)), static_cast<float>(u), 2e-3f) << u;
+  }
+  EXPECT_EQ(map.pwm_for_voltage(10.2f), 255.0f);
+}

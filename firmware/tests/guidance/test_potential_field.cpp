@@ -6,10 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <random>
 #include <vector>
 
+#include "rover/math/angle.h"
 #include "rover/sensing/sonar.h"
 
 using rover::guidance::FieldCommand;
@@ -130,7 +132,8 @@ struct Robot {
 };
 
 RunResult drive(PotentialField* pf, const World& w, Robot r, Vec2 target, double max_time_s,
-                const char* trace_name = nullptr, const SonarNoise& noise = {}) {
+                const char* trace_name = nullptr, const SonarNoise& noise = {},
+                const std::function<void(PotentialField*)>& between_updates = {}) {
   const double dt = 0.02;
   RunResult res;
   const bool trace = trace_name != nullptr && std::getenv("MEGAROVER_TRACE") != nullptr;
@@ -140,6 +143,7 @@ RunResult drive(PotentialField* pf, const World& w, Robot r, Vec2 target, double
     const FieldCommand cmd = pf->update(Vec2(static_cast<float>(r.x), static_cast<float>(r.y)),
                                         static_cast<float>(r.yaw), target, pts.data(),
                                         static_cast<uint8_t>(pts.size()), now_us);
+    if (between_updates) between_updates(pf);
     if (cmd.escape_started) ++res.escapes;
     if (trace && k % 10 == 0) {
       std::printf("%s t=%.2f x=%.3f y=%.3f yaw=%.2f v=%.2f mode=%s vd=%.2f phid=%.2f d=%.2f clr=%.3f\n", trace_name,
@@ -613,4 +617,95 @@ TEST(PotentialField, UpdateWithTheCallersCosSinIsTheSameStep) {
     ASSERT_EQ(ca.force_m_s.x, cb.force_m_s.x) << k;
   }
   EXPECT_GT(a.memory_count(), 10);
+}
+
+// ------------------------------------------------------------------ body-frame echoes
+
+TEST(PotentialField, BodyEchoesGiveTheWorldEchoesCommands) {
+  // The motor board hands over body-frame echoes; the world API converts to them. Over a drive
+  // with random poses and echoes, both must decide the same (to float rounding) and remember the
+  // same points (to the memory's 1 mm).
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (FieldVariant variant : {FieldVariant::kDefault, FieldVariant::kSeed}) {
+    PotentialField world(rover::guidance::potential_field_params(variant));
+    PotentialField body(rover::guidance::potential_field_params(variant));
+    Vec2 p(0.3f, -0.2f);
+    float yaw = 0.4f;
+    const Vec2 target(4.0f, 1.5f);
+    for (uint32_t k = 0; k < 400; ++k) {
+      p += Vec2(0.01f + 0.005f * u(rng), 0.005f * u(rng));
+      yaw = rover::math::wrap_angle_rad(yaw + 0.05f * u(rng));
+      const float c = std::cos(yaw), s = std::sin(yaw);
+      ObstaclePoint pts[3];
+      rover::guidance::BodyEcho echoes[3];
+      for (uint8_t i = 0; i < 3; ++i) {
+        const float bearing = (static_cast<float>(i) - 1.0f) * 0.5235988f;
+        const float range = 0.6f + 0.5f * u(rng);
+        echoes[i].offset_m = Vec2(0.1f + range * std::cos(bearing), range * std::sin(bearing));
+        echoes[i].bearing_rad = bearing;
+        const Vec2& b = echoes[i].offset_m;
+        pts[i] = point_at(p.x + c * b.x - s * b.y, p.y + s * b.x + c * b.y, bearing);
+      }
+      const uint32_t now_us = k * 20000u;
+      const FieldCommand a = world.update(p, yaw, c, s, target, pts, 3, now_us);
+      const FieldCommand b = body.update_body(p, yaw, c, s, target, echoes, 3, now_us);
+      ASSERT_EQ(a.mode, b.mode) << k;
+      EXPECT_NEAR(a.speed_m_s, b.speed_m_s, 1e-4f) << k;
+      EXPECT_NEAR(rover::math::angle_diff_rad(a.heading_rad, b.heading_rad), 0.0f, 1e-4f) << k;
+      EXPECT_NEAR(a.force_m_s.x, b.force_m_s.x, 1e-4f) << k;
+      EXPECT_NEAR(a.force_m_s.y, b.force_m_s.y, 1e-4f) << k;
+    }
+    ASSERT_EQ(world.memory_count(), body.memory_count());
+    for (uint8_t i = 0; i < PotentialField::kMemorySize; ++i) {
+      Vec2 qa, qb;
+      ASSERT_EQ(world.memory_point(i, &qa), body.memory_point(i, &qb));
+      EXPECT_NEAR(qa.x, qb.x, 0.0011f);
+      EXPECT_NEAR(qa.y, qb.y, 0.0011f);
+    }
+  }
+}
+
+TEST(PotentialField, BodyEchoMemoryIsKeptToAMillimetreAtAnyHeading) {
+  // The memory rotates body offsets into the world with Q14 integers: check it against float.
+  for (int deg = -180; deg < 180; deg += 7) {
+    PotentialField pf;
+    const float yaw = static_cast<float>(deg) * 0.01745329f;
+    const float c = std::cos(yaw), s = std::sin(yaw);
+    const Vec2 p(2.3456f, -1.2345f);
+    rover::guidance::BodyEcho e[2];
+    e[0].offset_m = Vec2(1.0789f, 0.3141f);  // within the 1.2 m remembered
+    e[1].offset_m = Vec2(0.2718f, -0.9f);
+    pf.update_body(p, yaw, c, s, Vec2(9.0f, 0.0f), e, 2, 0);
+    ASSERT_EQ(pf.memory_count(), 2) << deg;
+    for (uint8_t i = 0; i < 2; ++i) {
+      const Vec2& b = e[i].offset_m;
+      Vec2 q;
+      ASSERT_TRUE(pf.memory_point(i, &q));
+      EXPECT_NEAR(q.x, p.x + c * b.x - s * b.y, 0.0012f) << deg;
+      EXPECT_NEAR(q.y, p.y + s * b.x + c * b.y, 0.0012f) << deg;
+    }
+  }
+}
+
+TEST(PotentialField, DeferredMemoryWorkDoesNotChangeTheCommands) {
+  // The motor board runs the memory work in idle ticks; a caller that never does gets it done at
+  // the start of the next update. Through the trap runs (escapes, memory in use) both must decide
+  // exactly the same.
+  for (const TrapCase& trap : kTraps) {
+    PotentialField eager, lazy;
+    Robot r_eager, r_lazy;
+    uint32_t pieces = 0;
+    const auto between = [&](PotentialField* pf) {
+      ASSERT_TRUE(pf->deferred_pending());
+      while (pf->deferred_step()) ++pieces;
+      ASSERT_FALSE(pf->deferred_pending());
+    };
+    const RunResult a = drive(&eager, trap.world(), r_eager, trap.target, 60.0, nullptr, {}, between);
+    const RunResult b = drive(&lazy, trap.world(), r_lazy, trap.target, 60.0);
+    EXPECT_EQ(a.reached, b.reached) << trap.name;
+    EXPECT_EQ(a.time_s, b.time_s) << trap.name;
+    EXPECT_EQ(a.final_distance_m, b.final_distance_m) << trap.name;
+    EXPECT_GT(pieces, 100u) << trap.name;  // two pieces per update: upkeep, then the summary
+  }
 }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -17,6 +18,22 @@ TEST(Quantize, RoundsHalfAwayFromZero) {
   EXPECT_EQ(round_to_i32(-2.5f), -3);
   EXPECT_EQ(round_to_i32(0.0f), 0);
   EXPECT_EQ(round_to_i32(-0.0f), 0);
+}
+
+TEST(Quantize, RoundsExactlyNearHalves) {
+  // The largest float below 0.5: adding 0.5 in float would round the sum up to 1.
+  EXPECT_EQ(round_to_i32(std::nextafter(0.5f, 0.0f)), 0);
+  EXPECT_EQ(round_to_i32(-std::nextafter(0.5f, 0.0f)), 0);
+  EXPECT_EQ(round_to_i32(8388609.0f), 8388609);  // 2^23 + 1: no fraction left to round
+}
+
+TEST(Quantize, SaturatesAtTheInt32Limits) {
+  // 2^31 - 128 is the largest float below 2^31: still in range; 2^31 itself saturates.
+  EXPECT_EQ(round_to_i32(2147483520.0f), 2147483520);
+  EXPECT_EQ(round_to_i32(2147483648.0f), INT32_MAX);
+  EXPECT_EQ(round_to_i32(-2147483520.0f), -2147483520);
+  EXPECT_EQ(round_to_i32(-2147483648.0f), INT32_MIN);
+  EXPECT_EQ(round_to_i32(-std::numeric_limits<float>::quiet_NaN()), 0);
 }
 
 TEST(Quantize, SaturatesInsteadOfOverflowing) {

@@ -7,9 +7,11 @@ issue 4: flash and static RAM against their budgets, the stack's minimum headroo
 ``loop()`` time, the sensor board's frame period and the motor board's worst control step, each
 against its target, plus the harness's own checks against the host build of the core.
 
-The motor board runs twice: in real time (frames every 20 ms, as the sensor board sends them: the
-timing figures) and in lockstep (each frame only once the board has handled the previous one, so
-that its status frames and shield pins can be compared exactly with a host ``MotorBoard``).
+The motor board runs in two worlds, among two posts and in front of a U pocket (where the guidance
+is busiest and escapes), each twice: in real time (frames every 20 ms, as the sensor board sends
+them: the timing figures; the worst control step is the worse of the two worlds) and in lockstep
+(each frame only once the board has handled the previous one, so that its status frames and shield
+pins can be compared exactly with a host ``MotorBoard``).
 It runs with the EKF and outdoor GPS (``observer ekf``, ``env outdoor`` on its console), the
 heaviest configuration. The sensor board logs to an emulated SD card holding a FAT16 image made with
 ``mkfs.vfat``; the image is checked with ``fsck.vfat -n`` and listed with ``mdir`` afterwards
@@ -46,6 +48,12 @@ CONTROL_STEP_WORST_US = 5000.0
 STACK_FREE_MIN = 256
 
 MOTOR_COMMANDS = ("observer ekf", "env outdoor")
+# The motor board's second run: a U pocket across the path (circles x, y, r in m), 1.5 m ahead.
+# The guidance's costliest steps are there: inside the pocket, with both walls in the memory,
+# and escaping from it; the harness's default world (two posts) never makes it escape.
+MOTOR_POCKET = ";".join(f"{x},{y},0.1" for x, y in (
+    [(1.5, -0.5 + 0.2 * k) for k in range(6)] + [(1.3, 0.6), (1.1, 0.6), (0.9, 0.6), (1.3, -0.6), (1.1, -0.6),
+                                                  (0.9, -0.6)]))
 BOARDS = ("sensor_board", "motor_board")
 
 
@@ -176,11 +184,29 @@ def _check(ok: bool, value: Any, target: str) -> dict[str, Any]:
     return {"ok": bool(ok), "value": value, "target": target}
 
 
+def _worst(rep: dict[str, Any], marker: str) -> float:
+    return float(rep.get("timing", {}).get(marker, {}).get("worst_us", float("nan")))
+
+
+# Checks of a real-time run that compare with the host MotorBoard: exact only in lockstep (in
+# real time the board takes each frame up to a loop later than the host, and in the pocket a
+# stagnation timer can then fire a frame apart and the two escapes differ from there on).
+HOST_COMPARISONS = ("status_vs_host_motorboard", "shield_pins_vs_host_motorboard")
+LOCKSTEP_CHECKS = (*HOST_COMPARISONS, "status_frames", "no_failsafe")
+
+
 def board_summary(name: str, size: dict[str, int], rep: dict[str, Any],
-                  lockstep: dict[str, Any] | None = None) -> dict[str, Any]:
+                  lockstep: dict[str, Any] | None = None, pocket: dict[str, Any] | None = None,
+                  pocket_lockstep: dict[str, Any] | None = None) -> dict[str, Any]:
     timing = rep.get("timing", {})
-    loop_worst = float(timing.get("loop", {}).get("worst_us", float("nan")))
-    step_worst = float(timing.get("step", {}).get("worst_us", float("nan")))
+    loop_worst = _worst(rep, "loop")
+    step_worst = _worst(rep, "step")
+    if pocket is not None:
+        # The worst of both real-time runs: the default world and the pocket.
+        loop_worst = max(loop_worst, _worst(pocket, "loop"))
+        step_worst = max(step_worst, _worst(pocket, "step"))
+        if _worst(pocket, "step") >= _worst(rep, "step"):
+            timing = pocket.get("timing", {})
     stack_free = int(rep.get("stack", {}).get("stack_free_min_bytes", -1))
     out: dict[str, Any] = {
         "flash_bytes": size["flash_bytes"], "flash_limit": FLASH_LIMIT,
@@ -203,6 +229,9 @@ def board_summary(name: str, size: dict[str, int], rep: dict[str, Any],
         out["tick_worst_us"] = round(step_worst, 1)
     else:
         out["control_step_worst_us"] = round(step_worst, 1)
+        if pocket is not None:
+            out["control_step_worst_by_world_us"] = {"posts": round(_worst(rep, "step"), 1),
+                                                      "pocket": round(_worst(pocket, "step"), 1)}
         out["control_step_mean_us"] = round(float(timing.get("step", {}).get("mean_us", float("nan"))), 1)
         targets["control_step_worst_us"] = _check(step_worst <= CONTROL_STEP_WORST_US, step_worst,
                                                   f"<= {CONTROL_STEP_WORST_US:g}")
@@ -211,8 +240,13 @@ def board_summary(name: str, size: dict[str, int], rep: dict[str, Any],
     checks = list(rep.get("checks", []))
     if lockstep is not None:
         checks += [dict(c, name=f"lockstep_{c['name']}") for c in lockstep.get("checks", [])
-                   if c["name"] in ("status_vs_host_motorboard", "shield_pins_vs_host_motorboard",
-                                    "status_frames", "no_failsafe")]
+                   if c["name"] in LOCKSTEP_CHECKS]
+    if pocket is not None:
+        checks += [dict(c, name=f"pocket_{c['name']}") for c in pocket.get("checks", [])
+                   if c["name"] not in HOST_COMPARISONS]
+    if pocket_lockstep is not None:
+        checks += [dict(c, name=f"pocket_lockstep_{c['name']}") for c in pocket_lockstep.get("checks", [])
+                   if c["name"] in LOCKSTEP_CHECKS]
     out["checks"] = checks
     out["checks_failed"] = sum(1 for c in checks if not c["ok"])
     out["profile_worst_step"] = timing.get("step", {}).get("inclusive_worst", [])[:8]
@@ -270,12 +304,16 @@ def report(args: argparse.Namespace) -> dict[str, Any]:
                     cmd += ["--command", c]
                 rep = run_harness(cmd)
                 lock = run_harness([*cmd, "--lockstep"])
-                summary = board_summary(name, size, rep, lock)
+                pocket = run_harness([*cmd, "--obstacles", MOTOR_POCKET])
+                pocket_lock = run_harness([*cmd, "--obstacles", MOTOR_POCKET, "--lockstep"])
+                summary = board_summary(name, size, rep, lock, pocket, pocket_lock)
                 summary["commands"] = list(MOTOR_COMMANDS)
             if keep:
                 (work / f"{name}.json").write_text(json.dumps(rep, indent=1))
                 if lock is not None:
                     (work / f"{name}_lockstep.json").write_text(json.dumps(lock, indent=1))
+                    (work / f"{name}_pocket.json").write_text(json.dumps(pocket, indent=1))
+                    (work / f"{name}_pocket_lockstep.json").write_text(json.dumps(pocket_lock, indent=1))
             result[name] = summary
     result["ok"] = all(result[b]["ok"] for b in BOARDS if b in result)
     return result

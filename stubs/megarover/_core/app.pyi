@@ -486,7 +486,7 @@ class SensorBoard:
 
     def log_rows(self) -> int: ...
 
-MOTOR_BOARD_RAM_BUDGET: int = 2048
+MOTOR_BOARD_RAM_BUDGET: int = 2176
 
 LCD_COLUMNS: int = 16
 

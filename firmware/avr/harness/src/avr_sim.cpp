@@ -108,6 +108,7 @@ void MarkerStats::fall(uint64_t c) {
   if (open_since == 0) return;
   const uint64_t h = c - open_since;
   high_sum += h;
+  highs.push_back(static_cast<uint32_t>(h < UINT32_MAX ? h : UINT32_MAX));
   if (h > high_max) {
     high_max = h;
     high_max_at = open_since;
@@ -119,6 +120,17 @@ void MarkerStats::fall(uint64_t c) {
 Avr::~Avr() {
   // simavr 1.6 has no clean teardown for an avr_t with registered IRQs; the process exits anyway.
 }
+
+namespace {
+// simavr's symbol list carries no types: leave out the linker's absolute symbols (__SREG__,
+// __DATA_REGION_LENGTH__, __data_load_start, ...), whose values can fall inside .text and would
+// take a real function's profile samples.
+bool is_code_symbol(const char* name) {
+  const size_t n = strlen(name);
+  if (n > 4 && name[0] == '_' && name[1] == '_' && name[n - 1] == '_' && name[n - 2] == '_') return false;
+  return strncmp(name, "__data_load_", 12) != 0;
+}
+}  // namespace
 
 bool Avr::load(const std::string& path, uint32_t freq_hz) {
   elf_firmware_t fw;
@@ -141,7 +153,9 @@ bool Avr::load(const std::string& path, uint32_t freq_hz) {
 #if ELF_SYMBOLS
   for (uint32_t i = 0; i < fw.symbolcount; ++i) {
     _symbols.emplace_back(fw.symbol[i]->symbol, fw.symbol[i]->addr);
-    if (fw.symbol[i]->addr < 0x800000u) _text_symbols.emplace_back(fw.symbol[i]->addr, fw.symbol[i]->symbol);
+    if (fw.symbol[i]->addr < 0x800000u && is_code_symbol(fw.symbol[i]->symbol)) {
+      _text_symbols.emplace_back(fw.symbol[i]->addr, fw.symbol[i]->symbol);
+    }
   }
   std::sort(_text_symbols.begin(), _text_symbols.end());
 #endif

@@ -40,6 +40,7 @@ struct MarkerStats {
   uint64_t period_max{0};       ///< longest time between two rising edges
   uint64_t period_sum{0};
   uint64_t open_since{0};       ///< rising edge of the pulse in progress (0 = low)
+  std::vector<uint32_t> highs;  ///< every counted pulse [cycles], for percentiles
   /// Pulses whose rising edge is before ignore_before (warm-up) or at/after ignore_from (the
   /// harness's own console queries at the end) are not counted.
   uint64_t ignore_before{0};

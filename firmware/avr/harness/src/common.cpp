@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "common.h"
 
+#include <algorithm>
+
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
@@ -93,6 +95,24 @@ Json timing_json(Avr& avr, const Options& opt) {
     j["mean_us"] = m.count ? static_cast<double>(m.high_sum) / m.count * us_per_cycle : 0.0;
     j["period_mean_us"] = m.rise_count > 1 ? static_cast<double>(m.period_sum) / (m.rise_count - 1) * us_per_cycle : 0.0;
     j["period_max_us"] = m.period_max * us_per_cycle;
+    // The worst pulse depends on what coincides in one run; the spread of the long pulses (a
+    // control step, not an idle tick) is what compares two builds of the firmware.
+    std::vector<uint32_t> sorted = m.highs;
+    std::sort(sorted.begin(), sorted.end());
+    Json worst = Json::array();
+    for (size_t i = 0; i < 10 && i < sorted.size(); ++i) worst.push(sorted[sorted.size() - 1 - i] * us_per_cycle);
+    j["worst10_us"] = worst;
+    const uint64_t long_cycles = static_cast<uint64_t>(1000.0 / us_per_cycle);  // 1 ms
+    const auto first_long = std::lower_bound(sorted.begin(), sorted.end(), long_cycles);
+    const size_t n_long = static_cast<size_t>(sorted.end() - first_long);
+    Json lp = Json::object();
+    lp["count"] = static_cast<double>(n_long);
+    double sum = 0;
+    for (auto it = first_long; it != sorted.end(); ++it) sum += *it;
+    lp["mean_us"] = n_long ? sum / n_long * us_per_cycle : 0.0;
+    lp["p50_us"] = n_long ? first_long[n_long / 2] * us_per_cycle : 0.0;
+    lp["p90_us"] = n_long ? first_long[(n_long * 9) / 10] * us_per_cycle : 0.0;
+    j["pulses_over_1ms"] = lp;
     return j;
   };
   t["loop"] = marker(avr.marker(0));

@@ -40,6 +40,9 @@ struct Options {
   uint64_t seed{12345};
   std::string trace_frames; ///< CSV of every frame exchanged (optional)
   bool lockstep{false};     ///< motor board: next frame only after the board handled the last
+  /// Motor board: obstacle circles "x,y,r;x,y,r..." [m] instead of the default two (e.g. a wall
+  /// across the path, so that the guidance escapes: its costliest steps).
+  std::string obstacles;
 };
 
 /// A list of pass/fail checks with one-line details.

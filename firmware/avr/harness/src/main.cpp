@@ -38,6 +38,7 @@ void usage() {
           "  --lcd-addr 0xNN      PCF8574 LCD address (default 0x27)\n"
           "  --freq HZ            CPU clock (default 16000000)\n"
           "  --lockstep           motor board: send each frame only once the board has handled the last one\n"
+          "  --obstacles X,Y,R;.. motor board: obstacle circles [m] instead of the default two\n"
           "                       (frame clock 20 ms per frame), for an exact comparison with the host board\n"
           "  --selftest           the harness's own test firmware (firmware/avr/harness/testfw)\n");
 }
@@ -90,6 +91,9 @@ int main(int argc, char** argv) {
       opt.json = true;
     } else if (a == "--lockstep") {
       opt.lockstep = true;
+    } else if (a == "--obstacles") {
+      if (!val(&v)) return 2;
+      opt.obstacles = v;
     } else if (a == "--selftest") {
       opt.selftest = true;
     } else if (a == "--compass") {

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <deque>
 #include <map>
+#include <sstream>
 
 #include "common.h"
 #include "devices.h"
@@ -214,7 +215,20 @@ int run_motor_board(const Options& opt, Json& report) {
   Plant plant;
   plant.alpha = sbp.alpha;
   plant.track = sbp.track_m;
-  const std::vector<Circle> obstacles = {{1.3, 0.30, 0.18}, {2.6, -0.45, 0.2}};
+  std::vector<Circle> obstacles = {{1.3, 0.30, 0.18}, {2.6, -0.45, 0.2}};
+  if (!opt.obstacles.empty()) {
+    obstacles.clear();
+    std::string item;
+    std::istringstream list(opt.obstacles);
+    while (std::getline(list, item, ';')) {
+      Circle c{};
+      if (sscanf(item.c_str(), "%lf,%lf,%lf", &c.cx, &c.cy, &c.r) != 3 || !(c.r > 0)) {
+        fprintf(stderr, "megarover-avr-harness: --obstacles: '%s' is not x,y,r with r > 0\n", item.c_str());
+        return 2;
+      }
+      obstacles.push_back(c);
+    }
+  }
   Phys phys;
   // Real time: the plant follows the pins every millisecond of simulated time. Lockstep: the
   // harness waits for the board to have handled each frame before it sends the next, and the plant
@@ -430,7 +444,16 @@ int run_motor_board(const Options& opt, Json& report) {
       g.hdop = 0.9f;
       g.age_ms = 40;
       n = rover::link::encode_gps_frame(g, buf, sizeof(buf));
-      send(buf, n, seq);
+      if (lockstep) {
+        send(buf, n, seq);
+      } else {
+        // Like the sensor board's firmware: a GPS frame waits for the second half of the frame
+        // period (rover::link::kStatusReadDelayUs), off the board's control step.
+        const std::vector<uint8_t> bytes(buf, buf + n);
+        const uint8_t s_gps = seq;
+        avr.after_us(static_cast<double>(rover::link::kStatusReadDelayUs) - 1.0,
+                     [&, bytes, s_gps] { send(bytes.data(), bytes.size(), s_gps); });
+      }
       ++seq;
       ++gps_sent;
     }
@@ -451,17 +474,21 @@ int run_motor_board(const Options& opt, Json& report) {
       return;
     }
     if (transport == "i2c") {
-      SlaveTransfer rd;
-      rd.read = true;
-      rd.read_len = rover::link::kStatusFrameSize;
-      rd.done = [&](const SlaveTransfer& x, bool ok) {
-        if (!ok) {
-          ++reads_failed;
-          return;
-        }
-        on_status(x.bytes.data(), x.bytes.size());
-      };
-      slave.submit(std::move(rd));
+      // Like the sensor board's firmware: the status is read half a frame period after the frame
+      // (rover::link::kStatusReadDelayUs), once the board's control step for it is over.
+      avr.after_us(static_cast<double>(rover::link::kStatusReadDelayUs), [&] {
+        SlaveTransfer rd;
+        rd.read = true;
+        rd.read_len = rover::link::kStatusFrameSize;
+        rd.done = [&](const SlaveTransfer& x, bool ok) {
+          if (!ok) {
+            ++reads_failed;
+            return;
+          }
+          on_status(x.bytes.data(), x.bytes.size());
+        };
+        slave.submit(std::move(rd));
+      });
     }
     avr.after_us(20000.0, tick);
   };

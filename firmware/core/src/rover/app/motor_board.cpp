@@ -65,16 +65,6 @@ void pad_line(char* line) {
   line[kLcdColumns] = '\0';
 }
 
-int32_t fixed(float value, float scale) {
-  // util::round_to_i32's saturation, with lroundf for the rounding itself: the LCD refresh falls
-  // in a control step every 250 ms and the float add + convert cost ~50 us per value on the AVR.
-  const float x = value * scale;
-  if (!(x == x)) return 0;
-  if (x >= 2147483648.0f) return INT32_MAX;
-  if (x <= -2147483648.0f) return INT32_MIN;
-  return static_cast<int32_t>(lroundf(x));
-}
-
 }  // namespace
 
 bool MotorInputs::add_frame(const uint8_t* data, size_t size) {
@@ -127,13 +117,13 @@ void format_lcd(const link::StatusFrame& s, uint8_t line_code, char* line1, char
       w.put_char((line_code & 1u) != 0 ? '1' : '0');
       w.put_char(' ');
     }
-    w.put_fixed(fixed(s.x_m, 10.0f), 1);
+    w.put_fixed(util::round_to_i32(s.x_m * 10.0f), 1);
     w.put_char(',');
-    w.put_fixed(fixed(s.y_m, 10.0f), 1);
+    w.put_fixed(util::round_to_i32(s.y_m * 10.0f), 1);
     if (s.mode == link::Mode::kTarget) {
       const float d = sqrtf(util::square(s.target_x_m - s.x_m) + util::square(s.target_y_m - s.y_m));
       w.put_flash_str(ROVER_PSTR(" d"));
-      w.put_fixed(fixed(d, 100.0f), 2);
+      w.put_fixed(util::round_to_i32(d * 100.0f), 2);
     }
   }
   pad_line(line2);
@@ -235,7 +225,7 @@ void MotorBoard::observer_heading(const link::SensorFrame& f) {
   _dr.update_heading(f.yaw_rad);
 }
 
-bool MotorBoard::deferred_pending() const { return _ekf.unsettled() || _compass_pending || _gps_pending; }
+bool MotorBoard::observer_pending() const { return _ekf.unsettled() || _compass_pending || _gps_pending; }
 
 bool MotorBoard::deferred_step() {
   // In the order the original step did them: the prediction's covariance, the compass, the fix.
@@ -253,7 +243,8 @@ bool MotorBoard::deferred_step() {
     on_gps_frame(_pending_gps);
     return true;
   }
-  return false;
+  // The guidance's memory upkeep and summary for the next step (PotentialField::deferred_step()).
+  return _field.deferred_step();
 }
 
 void MotorBoard::finish_deferred() {
@@ -328,7 +319,8 @@ void MotorBoard::handle_frame(uint32_t now_us, const uint8_t* bytes, uint16_t si
   // A fix that arrives after this tick's control step (or behind deferred work) waits for a later
   // tick: the observer sees the same sequence of updates (the next prediction comes with the next
   // sensor frame) and no tick carries both the control step and the GPS update.
-  if (_out.control_ran || deferred_pending()) {
+  // (The guidance's deferred memory work does not touch the observer: a fix need not wait for it.)
+  if (_out.control_ran || observer_pending()) {
     if (_gps_pending) finish_deferred();  // two fixes queued: keep their order
     _pending_gps = g;
     _gps_pending = true;
@@ -442,25 +434,25 @@ control::CascadeSetpoint MotorBoard::target_guidance(uint32_t now_us, const link
   const float ranges[sensing::kSonarCount] = {f.sonar_left_m, f.sonar_middle_m, f.sonar_right_m};
   const link::SonarStatus status[sensing::kSonarCount] = {f.sonar_left_status, f.sonar_middle_status,
                                                           f.sonar_right_status};
-  // sensing::sonar_world_point() with the yaw's cos/sin once per step for the echoes and the
-  // guidance, and the mounts' from the constructor: it makes 12 transcendental calls for three
-  // echoes (~1.3 ms on the AVR). Echo = p + R(yaw) (mount offset + range (cos, sin)(mount yaw)).
+  // The echoes go to the guidance in the body frame: mount offset + range (cos, sin)(mount yaw),
+  // with the mounts' cos/sin from the constructor (sensing::sonar_world_point() would make 12
+  // transcendental calls for three echoes, ~1.3 ms on the AVR). The yaw's cos/sin come from the
+  // EKF's prediction when it has them.
   float c, s;
   if (_config.observer != link::ObserverKind::kEkf || !_ekf.heading_cos_sin(&c, &s)) {
     c = cosf(pose_now.yaw_rad);
     s = sinf(pose_now.yaw_rad);
   }
-  guidance::ObstaclePoint points[sensing::kSonarCount];
+  guidance::BodyEcho echoes[sensing::kSonarCount];
   uint8_t n = 0;
   for (uint8_t k = 0; k < sensing::kSonarCount; ++k) {
     if (status[k] != link::SonarStatus::kOk) continue;
     const sensing::SonarMount& mount = _params.sonars.mount(static_cast<sensing::SonarId>(k));
-    const float bx = mount.x_m + ranges[k] * _sonar_cos[k], by = mount.y_m + ranges[k] * _sonar_sin[k];
-    points[n].position_m = math::Vec2(p.x + (c * bx - s * by), p.y + (s * bx + c * by));
-    points[n].bearing_rad = mount.yaw_rad;
+    echoes[n].offset_m = math::Vec2(mount.x_m + ranges[k] * _sonar_cos[k], mount.y_m + ranges[k] * _sonar_sin[k]);
+    echoes[n].bearing_rad = mount.yaw_rad;
     ++n;
   }
-  const guidance::FieldCommand cmd = _field.update(p, pose_now.yaw_rad, c, s, _target, points, n, now_us);
+  const guidance::FieldCommand cmd = _field.update_body(p, pose_now.yaw_rad, c, s, _target, echoes, n, now_us);
   if (cmd.escape_started) _out.events.escape_started = true;
   if (cmd.reached) _out.events.target_reached = true;
   _guidance_state = static_cast<uint8_t>(cmd.mode);
@@ -543,6 +535,10 @@ void MotorBoard::update_lcd(uint32_t now_us) {
     _next_lcd_us = now_us;
   }
   if (!time_reached(now_us, _next_lcd_us)) return;
+  // Not in a tick that ran the control step: the display can wait a loop pass (~0.3 ms), and the
+  // step is what bounds the loop's worst case (~0.4 ms of text and a status decode on the AVR).
+  // Unless it is a whole period late: a caller whose every tick carries a frame.
+  if (_out.control_ran && !time_reached(now_us, _next_lcd_us + _params.lcd_period_us)) return;
   _next_lcd_us = next_deadline(now_us, _next_lcd_us, _params.lcd_period_us);
   link::StatusFrame s;
   if (link::decode_status_frame(_out.status_frame, _out.status_frame_size, &s) != link::DecodeStatus::kOk) return;

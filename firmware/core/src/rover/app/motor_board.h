@@ -133,9 +133,10 @@ const char* guidance_state_name(link::Mode mode, uint8_t guidance_state);
 const char* guidance_state_name_flash(link::Mode mode, uint8_t guidance_state);
 
 /// RAM budget of one MotorBoard on the ATmega2560 (8 KB shared with the stack, Wire, Serial, LCD):
-/// motor_board.cpp static_asserts it when compiled by avr-g++. Measured (avr-g++ 5.4 -Os): 1915 bytes,
-/// of which PotentialField 501, Cascade 504, the four observers 345, LineFollower 85 [bytes].
-constexpr size_t kMotorBoardRamBudget = 2048;
+/// motor_board.cpp static_asserts it when compiled by avr-g++. Measured (avr-g++ 5.4 -Os): 2086 bytes,
+/// of which PotentialField 664 (163 of them its deferred memory work), Cascade 512, the four
+/// observers 345, LineFollower 85 [bytes].
+constexpr size_t kMotorBoardRamBudget = 2176;
 
 /// The motor board: link checks and failsafe, observer, guidance, cascade, status frame, LCD.
 class MotorBoard {
@@ -205,8 +206,9 @@ class MotorBoard {
   void observer_predict(float v_m_s, float yaw_rate_rad_s, float dt_s);
   void observer_heading(const link::SensorFrame& f);
   /// Observer work deferred past a control step (EKF covariance, compass, GPS fix) is waiting.
-  bool deferred_pending() const;
-  /// Do the next piece of deferred work; false when there was none.
+  bool observer_pending() const;
+  /// Do the next piece of deferred work (the observer's, then the guidance memory's); false when
+  /// there was none.
   bool deferred_step();
   void finish_deferred();
   bool observer_gps(float x_m, float y_m, float sigma_m);

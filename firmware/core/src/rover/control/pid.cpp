@@ -46,20 +46,27 @@ float Pid::update_error(float error, float measurement_rate, float dt_s, float f
   _prev_error = error;
   _has_prev_error = true;
 
-  const float p_term = p.kp * error;
-  const float d_term = p.kd * _rate_filtered;
+  // Without a D gain (the wheel PI) its product and sum are skipped: ~20 us per call on the AVR.
+  const float d_term = _has_d ? p.kd * _rate_filtered : 0.0f;
   const float increment = p.ki * error * dt_s;
   const float candidate = util::clamp(_integral + increment, p.integral_min, p.integral_max);
-  const float unclamped = feedforward + p_term + candidate + d_term;
+  float unclamped = feedforward + p.kp * error + candidate;
+  if (_has_d) unclamped += d_term;
 
   // Conditional integration: integrate unless that would push further into the active clamp.
-  const bool pushing_up = unclamped > p.out_max && increment > 0.0f;
-  const bool pushing_down = unclamped < p.out_min && increment < 0.0f;
+  // The increment's sign from its bits (a float comparison is a library call on the AVR).
+  const uint32_t inc_bits = util::float_bits(increment);
+  const uint32_t inc_magnitude = inc_bits & 0x7FFFFFFFu;
+  const bool inc_signed = inc_magnitude != 0 && inc_magnitude <= 0x7F800000u;  // not +-0, not NaN
+  const bool inc_positive = inc_signed && (inc_bits & 0x80000000u) == 0;
+  const bool inc_negative = inc_signed && (inc_bits & 0x80000000u) != 0;
+  const bool pushing_up = inc_positive && unclamped > p.out_max;
+  const bool pushing_down = inc_negative && unclamped < p.out_min;
   const bool integrate = !p.anti_windup || !(pushing_up || pushing_down);
   if (integrate) _integral = candidate;
 
   // The same sum as `unclamped` when the candidate was taken (most steps): not added up again.
-  const float total = integrate ? unclamped : feedforward + p_term + _integral + d_term;
+  const float total = integrate ? unclamped : feedforward + p.kp * error + _integral + d_term;
   const bool below = total < p.out_min, above = p.out_max < total;
   _output = below ? p.out_min : (above ? p.out_max : total);  // util::clamp, sharing the tests
   _saturated = above || below;

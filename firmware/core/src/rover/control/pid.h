@@ -57,6 +57,7 @@ class Pid {
     _params = params;
     _filtered = params.derivative_filter_s > 0.0f;
     _rate_used = !params.derivative_on_error && (params.kd != 0.0f || _filtered);
+    _has_d = params.kd != 0.0f;
   }
 
  private:
@@ -64,6 +65,7 @@ class Pid {
   // From _params, so that a step does not compare parameters (a float comparison is ~4 us on the AVR).
   bool _filtered{false};   ///< derivative_filter_s > 0
   bool _rate_used{false};  ///< update() needs the measurement's rate (derivative on the measurement)
+  bool _has_d{false};      ///< kd != 0
   float _integral{0.0f};
   float _output{0.0f};
   float _rate_filtered{0.0f};

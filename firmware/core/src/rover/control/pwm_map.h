@@ -19,6 +19,10 @@ struct PwmMapParams {
 };
 
 /// Monotone map between PWM (0..255) and voltage, with a tabulated inverse.
+/// The inverse is a table of PWM at evenly spaced voltages: the feed-forward (twice per control
+/// step) indexes it with one multiplication instead of searching a table of voltages at evenly
+/// spaced PWM and dividing (0.17 -> ~0.06 ms per call on the AVR). Interpolation error 0.07 PWM
+/// counts with the seed polynomial (a table at evenly spaced PWM: 0.08).
 class PwmMap {
  public:
   static constexpr uint8_t kTableSize = 33;
@@ -29,20 +33,23 @@ class PwmMap {
   /// Average voltage magnitude for a PWM command (clamped to 0..255) [V].
   float voltage(float pwm) const;
   /// Smallest voltage that moves the motor, V(dead_band_pwm) [V].
-  float min_voltage() const { return _volt[0]; }
+  float min_voltage() const { return _v_min; }
   /// Voltage at PWM 255 [V].
-  float max_voltage() const { return _volt[kTableSize - 1]; }
+  float max_voltage() const { return _v_max; }
   /// PWM giving voltage v (magnitude): 0 below min_voltage() (the dead band), 255 above max_voltage().
   float pwm_for_voltage(float v) const;
   const PwmMapParams& params() const { return _params; }
 
  private:
-  /// PWM of table entry i: dead band + i steps.
-  float table_pwm(uint8_t i) const { return _params.dead_band_pwm + _step * static_cast<float>(i); }
+  /// V(u) of the polynomial, without the dead band or clamping [V].
+  float polynomial(float u) const;
+  void tabulate_inverse();
 
   PwmMapParams _params;
-  float _step;  // PWM between table entries
-  float _volt[kTableSize];  // voltage at evenly spaced PWM from dead band to 255
+  float _v_min{0.0f};           // V(dead band) [V]
+  float _v_max{0.0f};           // V(255) [V]
+  float _steps_per_volt{0.0f};  // table entries per volt
+  float _pwm[kTableSize];       // PWM at evenly spaced voltages from _v_min to _v_max
 };
 
 }  // namespace control

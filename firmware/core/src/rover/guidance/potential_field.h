@@ -54,6 +54,16 @@ struct ObstaclePoint {
   float bearing_rad{0.0f};
 };
 
+/// One sonar echo this tick relative to the robot, in its body frame: what the motor board has
+/// from a range and a mount, before any rotation into the world (the guidance works in this
+/// frame and rotates only its sums and the points it remembers: ~0.3 ms less per step on the AVR).
+struct BodyEcho {
+  /// Echo point minus robot position, body frame (x forward, y left) [m].
+  math::Vec2 offset_m{};
+  /// Beam axis of the sonar that saw it, CCW from the robot's forward axis [rad] (+pi/6 = left).
+  float bearing_rad{0.0f};
+};
+
 struct PotentialFieldParams {
   FieldVariant variant{FieldVariant::kDefault};
   /// Attraction K_t: the field speed far from the target [m/s].
@@ -150,7 +160,8 @@ struct FieldCommand {
   bool escape_ended{false};
   /// Event: the target was reached this tick.
   bool reached{false};
-  /// Total field f = f_t + sum f_k, world ENU [m/s].
+  /// Total field f = f_t + sum f_k, world ENU [m/s]. While following a boundary (kEscape, default
+  /// variant) the repulsions are not evaluated (the field does not steer then): the attraction alone.
   math::Vec2 force_m_s{};
   /// Distance to the target [m].
   float distance_to_target_m{0.0f};
@@ -172,10 +183,13 @@ class PotentialField {
   /// points: this tick's sonar echoes in the world frame (count <= kMaxPoints used); now_us: clock.
   FieldCommand update(const math::Vec2& position_m, float yaw_rad, const math::Vec2& target_m,
                       const ObstaclePoint* points, uint8_t count, uint32_t now_us);
-  /// The same with cos(yaw_rad), sin(yaw_rad) supplied by a caller that has them already (the
-  /// motor board places the echoes with them): saves two transcendental calls (~0.2 ms on the AVR).
+  /// The same with cos(yaw_rad), sin(yaw_rad) supplied by a caller that has them already: saves
+  /// two transcendental calls (~0.2 ms on the AVR).
   FieldCommand update(const math::Vec2& position_m, float yaw_rad, float cos_yaw, float sin_yaw,
                       const math::Vec2& target_m, const ObstaclePoint* points, uint8_t count, uint32_t now_us);
+  /// The same with the echoes in the body frame (the form the others are converted to).
+  FieldCommand update_body(const math::Vec2& position_m, float yaw_rad, float cos_yaw, float sin_yaw,
+                           const math::Vec2& target_m, const BodyEcho* echoes, uint8_t count, uint32_t now_us);
 
   /// Attraction f_t at p for target p_t [m/s].
   math::Vec2 attraction(const math::Vec2& position_m, const math::Vec2& target_m) const;
@@ -185,7 +199,16 @@ class PotentialField {
   /// Forget everything (mode, escape, memory).
   void reset();
   FieldMode mode() const { return _mode; }
-  /// Number of remembered obstacle points.
+
+  /// The memory work of the last update (remembering its echoes and forgetting old points, then
+  /// summarising the memory for the next update) is left for the idle time between sensor frames,
+  /// like the EKF's covariance: ~1.4 ms of the AVR's worst control step. One piece per call; true
+  /// if it did one. The next update finishes whatever is left first, so the results never depend
+  /// on how many idle calls there were.
+  bool deferred_step();
+  bool deferred_pending() const { return _pending.upkeep || _pending.scan; }
+
+  /// Number of remembered obstacle points (the last update's echoes included).
   uint8_t memory_count() const;
   /// Remembered point in slot i (< kMemorySize), world ENU [m] (kept to 1 mm); false if the slot is empty.
   bool memory_point(uint8_t i, math::Vec2* out) const;
@@ -223,8 +246,8 @@ class PotentialField {
     Nearest unseen[2];  ///< nearest outside the sonars' field, on the left [0] / right [1]
     Nearest follow[2];  ///< boundary for follow side +1 [0] / -1 [1]
     Nearest other[2];   ///< nearest ahead on the side not followed, for side +1 [0] / -1 [1]
-    /// Nearest forward coordinate inside the swept corridor but outside the field [mm * 2^14].
-    int32_t clearance_q{Nearest::kNone};
+    /// Nearest inside the swept corridor but outside the field (its ahead_q is the clearance).
+    Nearest clearance;
     /// A point lies in the leave corridor (when the scan was given one).
     bool corridor_blocked{false};
   };
@@ -256,32 +279,43 @@ class PotentialField {
     int16_t scan_radius_mm{0};  ///< points farther (per axis) concern no consumer of the scan
     int32_t half_width_q{0};    ///< corridor half-width [mm * 2^14]
     float influence_sq_m2{0.0f};       ///< influence_distance_m^2 [m^2]
+    bool influence_tiny{false};        ///< influence_distance_m <= 2 cm (or NaN): no repulsion
     float inv_influence{0.0f};         ///< 1 / influence_distance_m [1/m]
     float inv_unseen_influence{0.0f};  ///< 1 / unseen_influence_distance_m [1/m]
-    float other_sq_mm2{0.0f};          ///< follow_distance_m^2 [mm^2]
+    int32_t other_sq_mm2{0};           ///< follow_distance_m^2 [mm^2]
+    int32_t unseen_sq_mm2{0};          ///< unseen_influence_distance_m^2 [mm^2]
+    int32_t follow_range_sq_mm2{0};    ///< follow_range_m^2 [mm^2]
     float clearance_span_m{0.0f};      ///< slow_clearance_m - stop_clearance_m [m]
     float inv_clearance_span{0.0f};    ///< its reciprocal [1/m]
   };
 
   void derive();
   bool frame_for(const math::Vec2& p, float c, float s, ScanFrame* fr);
-  void remember(int16_t x_mm, int16_t y_mm, uint32_t now_us);
-  void forget_old(uint32_t now_us);
+  void remember(int16_t x_mm, int16_t y_mm, uint32_t now_us) const;
+  void forget_old(uint32_t now_us) const;
   void scan_memory(const ScanFrame& fr, const Corridor* corridor, MemoryScan* out) const;
+  void upkeep(const ScanFrame& fr, const BodyEcho* echoes, uint8_t n, uint32_t now_us) const;
+  void rescan() const;
+  void settle() const;
+  bool current_scan(const ScanFrame& fr, MemoryScan* out) const;
   bool corridor_for(const math::Vec2& to_target, float distance_m, Corridor* out) const;
-  void start_escape(const MemoryScan& scan, const math::Vec2& p, const ObstaclePoint* points, uint8_t count,
+  void start_escape(const MemoryScan& scan, const BodyEcho* echoes, const float* echo_sq, uint8_t count,
                     float distance_m, uint32_t now_us);
-  math::Vec2 follow_direction(const MemoryScan& scan, const ScanFrame& fr) const;
+  /// Direction to steer while escaping; *unit: it is a unit vector (no normalising needed).
+  math::Vec2 follow_direction(const MemoryScan& scan, const ScanFrame& fr, bool* unit) const;
   math::Vec2 unseen_repulsion(const MemoryScan& scan) const;
-  void absorb_echoes(const ObstaclePoint* pts, uint8_t n, const math::Vec2& p, const ScanFrame& fr, uint32_t now_us,
-                     math::Vec2* f, float* clearance);
+  void absorb_echoes(const BodyEcho* echoes, uint8_t n, const ScanFrame& fr, math::Vec2* f, float* clearance,
+                     float* echo_sq) const;
   math::Vec2 attraction_of(const math::Vec2& to_target, float distance_m) const;
+  /// Repulsion of an echo at r = robot - echo (any frame: the laws only rotate with r).
+  math::Vec2 repulsion_of(const math::Vec2& r, float bearing_rad) const;
   math::Vec2 repulsion_default(const math::Vec2& r, float norm_sq) const;
   bool reached_check(float distance_m, float yaw_rad, uint32_t now_us, FieldCommand* cmd);
-  FieldCommand step(const math::Vec2& position_m, float yaw_rad, float cos_yaw, float sin_yaw, bool have_trig,
-                    const math::Vec2& target_m, const ObstaclePoint* points, uint8_t count, uint32_t now_us);
-  FieldCommand seed_step(const math::Vec2& p, float yaw_rad, const ObstaclePoint* points, uint8_t count,
-                         FieldCommand cmd);
+  FieldCommand step(const math::Vec2& position_m, float yaw_rad, float cos_yaw, float sin_yaw,
+                    const math::Vec2& target_m, const BodyEcho* echoes, uint8_t count, uint32_t now_us);
+  FieldCommand from_world(const math::Vec2& position_m, float yaw_rad, float cos_yaw, float sin_yaw,
+                          const math::Vec2& target_m, const ObstaclePoint* points, uint8_t count, uint32_t now_us);
+  FieldCommand seed_step(float yaw_rad, const BodyEcho* echoes, uint8_t count, FieldCommand cmd);
 
   PotentialFieldParams _params;
   Derived _derived;
@@ -300,7 +334,32 @@ class PotentialField {
   /// World position of the memory's origin [mm].
   int32_t _anchor_x_mm{0};
   int32_t _anchor_y_mm{0};
-  Remembered _memory[kMemorySize];
+  // The memory and its deferred work are mutable: the const accessors finish the upkeep first
+  // (Ekf::settle() does the same for its covariance).
+  mutable Remembered _memory[kMemorySize];
+  /// Work left by the last update (deferred_step()).
+  struct Pending {
+    BodyEcho echoes[kMaxPoints];
+    uint8_t count{0};
+    ScanFrame frame;  ///< the update's pose in the memory's fixed point
+    uint32_t now_us{0};
+    bool upkeep{false};  ///< echoes to remember, old points to forget
+    bool scan{false};    ///< the memory to summarise for the next update
+  };
+  mutable Pending _pending;
+  /// The last summary: the points a MemoryScan found, relative to the robot where it was then
+  /// (the next update moves them to its own pose and recomputes the rest).
+  struct Summary {
+    static constexpr uint8_t kSlots = 8;  ///< nearest, unseen[2], follow[2], other[2], clearance
+    int16_t dx_mm[kSlots];
+    int16_t dy_mm[kSlots];
+    uint8_t found_mask{0};
+    bool corridor_blocked{false};
+    bool valid{false};
+    int32_t robot_x_mm{0};  ///< robot position of the summary, world [mm]
+    int32_t robot_y_mm{0};
+  };
+  mutable Summary _summary;
 };
 
 }  // namespace guidance

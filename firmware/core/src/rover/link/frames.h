@@ -20,6 +20,12 @@ constexpr uint8_t kProtocolVersion = 2;
 /// 7-bit I2C address of the motor board (the slave); 0x08 is the lowest non-reserved address and
 /// clashes with nothing on the bus (MPU6050 0x68/0x69, HMC5883L 0x1E, QMC5883L 0x0D, PCF8574 LCD 0x20-0x27/0x38-0x3F).
 constexpr uint8_t kI2cAddress = 0x08;
+/// The sensor board's other traffic waits this long after each sensor frame, half the 20 ms frame
+/// period: the status read (I2C) and any GPS frame that completed meanwhile. By then the motor
+/// board's control step for the frame is over, so their interrupts (~0.45 ms for a status read
+/// at 100 kHz, ~0.2 ms for a GPS frame) never lengthen it, and the status read answers the frame
+/// just sent (ack_seq) rather than the one before.
+constexpr uint32_t kStatusReadDelayUs = 10000;
 /// Arduino Wire/twi buffer (BUFFER_LENGTH, TWI_BUFFER_LENGTH): the longest I2C transfer.
 constexpr size_t kWireBufferSize = 32;
 

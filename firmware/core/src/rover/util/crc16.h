@@ -10,10 +10,8 @@
 // beyond 18 bytes.) Among the 16, 0xC107 passes the fewest random byte corruptions (simulator
 // model, 5 % of bytes XORed with random masks: 6.9e-6 of corrupted 31-byte frames, vs 1.6e-5 for
 // 0x5935 and 2.2e-3 for the CRC-8 it replaces). Derivation and table: docs/protocol.md.
-// Two 16-entry tables (64 bytes; core has no PROGMEM, so they sit in RAM on the AVR): one lookup
-// per nibble of the byte, ~37 cycles per byte on the ATmega2560 (68 us for a 29-byte payload at
-// 16 MHz, half the old bitwise CRC-8); one 16-entry table (32 bytes) needs 66..83 cycles per byte
-// (16-bit shifts by 4 are slow on the AVR), so the second 32 bytes buy half the time.
+// One 256-entry table, computed at compile time and kept in flash on the AVR (512 bytes): ~18
+// cycles per byte on the ATmega2560 (bench/bench_avr.py); docs/protocol.md has the figures.
 #include <stddef.h>
 #include <stdint.h>
 

@@ -12,12 +12,22 @@ namespace util {
 
 static_assert(sizeof(float) == 4, "binary32 float expected");
 
-/// True unless x is NaN or infinite (exponent bits all ones): the same answer as is_finite().
-inline bool is_finite_bits(float x) {
+/// The bit pattern of x.
+inline uint32_t float_bits(float x) {
   uint32_t b;
   memcpy(&b, &x, sizeof b);
-  return (b & 0x7F800000u) != 0x7F800000u;
+  return b;
 }
+
+/// An integer that orders like x for every non-NaN float (-0 just below +0): compares of these
+/// are a few instructions on the AVR, a float comparison is a library call.
+inline uint32_t float_order_key(float x) {
+  const uint32_t b = float_bits(x);
+  return (b & 0x80000000u) != 0 ? ~b : (b | 0x80000000u);
+}
+
+/// True unless x is NaN or infinite (exponent bits all ones): the same answer as is_finite().
+inline bool is_finite_bits(float x) { return (float_bits(x) & 0x7F800000u) != 0x7F800000u; }
 
 }  // namespace util
 }  // namespace rover

@@ -3,8 +3,10 @@
 // Float -> fixed-point integer with rounding and saturation, for wire formats (link) and text logs.
 // Converting an out-of-range float to an integer is undefined behaviour in C++, so every path
 // clamps in the float domain first. NaN maps to 0 unless the caller handles it before.
+#include <math.h>
 #include <stdint.h>
 
+#include "rover/util/float_bits.h"
 #include "rover/util/scalar.h"
 
 namespace rover {
@@ -12,11 +14,14 @@ namespace util {
 
 /// Round half away from zero, saturating to [INT32_MIN, INT32_MAX]; NaN -> 0.
 inline int32_t round_to_i32(float x) {
-  if (x != x) return 0;
-  if (x >= 2147483648.0f) return INT32_MAX;
-  if (x <= -2147483648.0f) return INT32_MIN;
-  // |x| < 2^31 here, so x +- 0.5 stays below 2^31 (float spacing there is 128).
-  return x >= 0.0f ? static_cast<int32_t>(x + 0.5f) : -static_cast<int32_t>(-x + 0.5f);
+  // The range tests on the bit pattern (|x| orders like its magnitude bits): on the AVR three float
+  // comparisons and an add cost ~40 us, these a few integer instructions. lroundf rounds exactly
+  // (x + 0.5 would turn 0.49999997 into 1).
+  const uint32_t b = float_bits(x);
+  const uint32_t magnitude = b & 0x7FFFFFFFu;
+  if (magnitude > 0x7F800000u) return 0;  // NaN
+  if (magnitude >= 0x4F000000u) return (b & 0x80000000u) != 0 ? INT32_MIN : INT32_MAX;  // |x| >= 2^31
+  return static_cast<int32_t>(lroundf(x));
 }
 
 /// round(value * scale) saturated to [lo, hi]; NaN -> 0 clamped into [lo, hi].
