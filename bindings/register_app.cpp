@@ -16,20 +16,18 @@
 #include <array>
 #include <cstdint>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <tuple>
-#include <type_traits>
 #include <vector>
 
+#include "helpers.h"
 #include "register.h"
-#include "repr.h"
 #include "rover/app/board_config.h"
 #include "rover/app/motor_board.h"
 #include "rover/app/sensor_board.h"
 
 namespace nb = nanobind;
-using megarover_bindings::Repr;
+using megarover_bindings::bytes_ptr;
 using namespace rover::app;
 namespace rlink = rover::link;
 namespace sensing = rover::sensing;
@@ -51,24 +49,6 @@ namespace {
 #define ROVER_MOTOR_SIDE(X, T) X(T, pwm) X(T, direction)
 #define ROVER_MOTOR_EVENTS(X, T) \
   X(T, failsafe_entered) X(T, failsafe_left) X(T, escape_started) X(T, line_lost) X(T, target_reached)
-
-#define ROVER_DEF_RW(T, f) cls.def_rw(#f, &T::f);
-#define ROVER_REPR(T, f) r.field(#f, v.f);
-
-// Binds a plain struct: default constructor, read-write fields, __repr__; yields the class_.
-#define ROVER_BIND_STRUCT(module, Type, FIELDS)                   \
-  [&]() {                                                         \
-    auto cls = nb::class_<Type>(module, #Type).def(nb::init<>()); \
-    FIELDS(ROVER_DEF_RW, Type)                                    \
-    cls.def("__repr__", [](const Type& v) {                       \
-      Repr r(#Type);                                              \
-      FIELDS(ROVER_REPR, Type)                                    \
-      return r.str();                                             \
-    });                                                           \
-    return cls;                                                   \
-  }()
-
-const uint8_t* bytes_ptr(const nb::bytes& b) { return reinterpret_cast<const uint8_t*>(b.c_str()); }
 
 nb::bytes to_bytes(const uint8_t* data, size_t size) { return nb::bytes(reinterpret_cast<const char*>(data), size); }
 

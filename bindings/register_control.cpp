@@ -5,24 +5,21 @@
 // Nested parameter structs are fields (params.heading.kp = 2.0 edits in place).
 #include <nanobind/stl/string.h>
 
-#include <sstream>
 #include <string>
-#include <type_traits>
 
+#include "helpers.h"
 #include "register.h"
-#include "repr.h"
 #include "rover/control/allocation.h"
 #include "rover/control/cascade.h"
 #include "rover/control/pid.h"
 #include "rover/control/pwm_map.h"
 
 namespace nb = nanobind;
-using megarover_bindings::Repr;
 using namespace rover::control;
 
 namespace {
 
-// One list of fields per struct drives both def_rw and __repr__: LIST(X, Type) expands X(Type, f).
+// One field list per struct drives its attributes and __repr__ (helpers.h).
 #define ROVER_PWM_MAP_PARAMS(X, T) X(T, dead_band_pwm) X(T, c4) X(T, c3) X(T, c2) X(T, c1) X(T, c0)
 #define ROVER_PID_PARAMS(X, T)                                                                               \
   X(T, kp) X(T, ki) X(T, kd) X(T, out_min) X(T, out_max) X(T, integral_min) X(T, integral_max)              \
@@ -38,22 +35,6 @@ namespace {
   X(T, yaw_rad) X(T, yaw_rate_rad_s) X(T, wheel_left_rad_s) X(T, wheel_right_rad_s)
 #define ROVER_SIDE_COMMAND(X, T) X(T, pwm) X(T, direction) X(T, command_pwm) X(T, feedforward_pwm)
 #define ROVER_CASCADE_OUTPUT(X, T) X(T, left) X(T, right) X(T, yaw_rate_cmd_rad_s) X(T, heading_error_rad) X(T, wheels)
-
-#define ROVER_DEF_RW(T, f) cls.def_rw(#f, &T::f);
-#define ROVER_REPR(T, f) r.field(#f, v.f);
-
-// Binds a plain struct: default constructor, read-write fields, __repr__; yields the class_.
-#define ROVER_BIND_STRUCT(module, Type, FIELDS)                   \
-  [&]() {                                                         \
-    auto cls = nb::class_<Type>(module, #Type).def(nb::init<>()); \
-    FIELDS(ROVER_DEF_RW, Type)                                    \
-    cls.def("__repr__", [](const Type& v) {                       \
-      Repr r(#Type);                                              \
-      FIELDS(ROVER_REPR, Type)                                    \
-      return r.str();                                             \
-    });                                                           \
-    return cls;                                                   \
-  }()
 
 void bind_pwm_map(nb::module_& c) {
   ROVER_BIND_STRUCT(c, PwmMapParams, ROVER_PWM_MAP_PARAMS);

@@ -11,14 +11,12 @@
 #include <nanobind/stl/vector.h>
 
 #include <array>
-#include <sstream>
 #include <string>
 #include <tuple>
-#include <type_traits>
 #include <vector>
 
+#include "helpers.h"
 #include "register.h"
-#include "repr.h"
 #include "rover/estimation/dead_reckoning.h"
 #include "rover/estimation/ekf.h"
 #include "rover/estimation/gps_locator.h"
@@ -28,7 +26,6 @@
 #include "rover/math/matrix.h"
 
 namespace nb = nanobind;
-using megarover_bindings::Repr;
 using namespace rover::estimation;
 
 namespace {
@@ -41,7 +38,7 @@ std::vector<std::vector<float>> rows_of(const rover::math::Mat<N, N>& m) {
   return out;
 }
 
-// One list of fields per struct drives both def_rw and __repr__: LIST(X, Type) expands X(Type, f).
+// One field list per struct drives its attributes and __repr__ (helpers.h).
 #define ROVER_POSE(X, T) X(T, x_m) X(T, y_m) X(T, yaw_rad)
 #define ROVER_OBSERVER_STATUS(X, T) \
   X(T, gps_accepted) X(T, gps_rejected) X(T, heading_accepted) X(T, heading_rejected) X(T, gps_resets) \
@@ -63,25 +60,36 @@ std::vector<std::vector<float>> rows_of(const rover::math::Mat<N, N>& m) {
 #define ROVER_GPS_LOCATOR_PARAMS(X, T) \
   X(T, variant) X(T, window_samples) X(T, gate_m) X(T, gate_min_samples) X(T, reacquire_after)
 
-#define ROVER_DEF_RW(T, f) cls.def_rw(#f, &T::f);
-#define ROVER_REPR(T, f) r.field(#f, v.f);
-
-// Binds a plain struct: default constructor, read-write fields, __repr__; yields the class_.
-#define ROVER_BIND_STRUCT(module, Type, FIELDS)                   \
-  [&]() {                                                         \
-    auto cls = nb::class_<Type>(module, #Type).def(nb::init<>()); \
-    FIELDS(ROVER_DEF_RW, Type)                                    \
-    cls.def("__repr__", [](const Type& v) {                       \
-      Repr r(#Type);                                              \
-      FIELDS(ROVER_REPR, Type)                                    \
-      return r.str();                                             \
-    });                                                           \
-    return cls;                                                   \
-  }()
-
 template <typename Enum>
 void bind_variant(nb::module_& s, const char* name) {
   nb::enum_<Enum>(s, name).value("seed", Enum::kSeed).value("default", Enum::kDefault);
+}
+
+// The parameter sets of the two variants, as static methods.
+template <class Estimator>
+void def_param_sets(nb::class_<Estimator>& cls) {
+  cls.def_static("default_params", &Estimator::default_params).def_static("seed_params", &Estimator::seed_params);
+}
+
+// What the four position observers share (observer.h: the same method names, no base class):
+// the (params, initial pose) constructor, the parameter sets, predict and the two updates.
+template <class Observer>
+void def_observer(nb::class_<Observer>& cls) {
+  using Params = typename Observer::Params;
+  cls.def(nb::init<const Params&, const Pose&>(), nb::arg("params") = Params(), nb::arg("initial") = Pose());
+  def_param_sets(cls);
+  cls.def("predict", &Observer::predict, nb::arg("v_m_s"), nb::arg("yaw_rate_rad_s"), nb::arg("dt_s"))
+      .def("update_gps", &Observer::update_gps, nb::arg("x_m"), nb::arg("y_m"), nb::arg("sigma_m") = 0.0f)
+      .def("update_heading", &Observer::update_heading, nb::arg("yaw_rad"), nb::arg("sigma_rad") = 0.0f);
+}
+
+// Every estimator ends with status() and params() snapshots and carries the C++ aliases Params
+// and Variant as class attributes (both types are registered before the class).
+template <class Estimator>
+void def_status_and_aliases(nb::class_<Estimator>& cls) {
+  cls.def("status", &Estimator::status, nb::rv_policy::copy).def("params", &Estimator::params, nb::rv_policy::copy);
+  cls.attr("Params") = nb::type<typename Estimator::Params>();
+  cls.attr("Variant") = nb::type<typename Estimator::Variant>();
 }
 
 void bind_common(nb::module_& s) {
@@ -123,64 +131,42 @@ void bind_heading_fusion(nb::module_& s) {
   ROVER_BIND_STRUCT(s, HeadingFusionStatus, ROVER_HEADING_FUSION_STATUS);
   nb::class_<HeadingFusion> cls(s, "HeadingFusion",
                                 "Gyro + compass heading: gated complementary filter with bias, or the seed's rule.");
-  cls.def(nb::init<const HeadingFusionParams&>(), nb::arg("params") = HeadingFusionParams())
-      .def_static("default_params", &HeadingFusion::default_params)
-      .def_static("seed_params", &HeadingFusion::seed_params)
-      .def("step", &HeadingFusion::step, nb::arg("gyro_rate_rad_s"), nb::arg("compass_yaw_rad"),
-           nb::arg("compass_valid"), nb::arg("dt_s"), "One step; returns the fused yaw [rad].")
+  cls.def(nb::init<const HeadingFusionParams&>(), nb::arg("params") = HeadingFusionParams());
+  def_param_sets(cls);
+  cls.def("step", &HeadingFusion::step, nb::arg("gyro_rate_rad_s"), nb::arg("compass_yaw_rad"),
+          nb::arg("compass_valid"), nb::arg("dt_s"), "One step; returns the fused yaw [rad].")
       .def("reset", &HeadingFusion::reset, nb::arg("yaw_rad"))
       .def("clear", &HeadingFusion::clear)
       .def("yaw_rad", &HeadingFusion::yaw_rad)
       .def("bias_rad_s", &HeadingFusion::bias_rad_s)
       .def("set_bias_rad_s", &HeadingFusion::set_bias_rad_s, nb::arg("bias_rad_s"))
       .def("rate_rad_s", &HeadingFusion::rate_rad_s)
-      .def("initialised", &HeadingFusion::initialised)
-      .def("status", &HeadingFusion::status, nb::rv_policy::copy)
-      .def("params", &HeadingFusion::params, nb::rv_policy::copy);
-  cls.attr("Params") = s.attr("HeadingFusionParams");
-  cls.attr("Variant") = s.attr("HeadingFusionVariant");
+      .def("initialised", &HeadingFusion::initialised);
+  def_status_and_aliases(cls);
 }
 
 void bind_dead_reckoning(nb::module_& s) {
   bind_variant<DeadReckoningVariant>(s, "DeadReckoningVariant");
   ROVER_BIND_STRUCT(s, DeadReckoningParams, ROVER_DEAD_RECKONING_PARAMS);
   nb::class_<DeadReckoning> cls(s, "DeadReckoning", "Odometry pose: exact arc, or the seed's Euler.");
-  cls.def(nb::init<const DeadReckoningParams&, const Pose&>(), nb::arg("params") = DeadReckoningParams(),
-          nb::arg("initial") = Pose())
-      .def_static("default_params", &DeadReckoning::default_params)
-      .def_static("seed_params", &DeadReckoning::seed_params)
-      .def("predict", &DeadReckoning::predict, nb::arg("v_m_s"), nb::arg("yaw_rate_rad_s"), nb::arg("dt_s"))
-      .def("update_gps", &DeadReckoning::update_gps, nb::arg("x_m"), nb::arg("y_m"), nb::arg("sigma_m") = 0.0f)
-      .def("update_heading", &DeadReckoning::update_heading, nb::arg("yaw_rad"), nb::arg("sigma_rad") = 0.0f)
-      .def("reset", &DeadReckoning::reset, nb::arg("pose"))
+  def_observer(cls);
+  cls.def("reset", &DeadReckoning::reset, nb::arg("pose"))
       .def("pose", &DeadReckoning::pose)
-      .def("distance_m", &DeadReckoning::distance_m)
-      .def("status", &DeadReckoning::status, nb::rv_policy::copy)
-      .def("params", &DeadReckoning::params, nb::rv_policy::copy);
-  cls.attr("Params") = s.attr("DeadReckoningParams");
-  cls.attr("Variant") = s.attr("DeadReckoningVariant");
+      .def("distance_m", &DeadReckoning::distance_m);
+  def_status_and_aliases(cls);
 }
 
 void bind_kalman_xy(nb::module_& s) {
   bind_variant<KalmanXyVariant>(s, "KalmanXyVariant");
   ROVER_BIND_STRUCT(s, KalmanXyParams, ROVER_KALMAN_XY_PARAMS);
   nb::class_<KalmanXy> cls(s, "KalmanXy", "Linear Kalman filter on (x, y) with GPS updates.");
-  cls.def(nb::init<const KalmanXyParams&, const Pose&>(), nb::arg("params") = KalmanXyParams(),
-          nb::arg("initial") = Pose())
-      .def_static("default_params", &KalmanXy::default_params)
-      .def_static("seed_params", &KalmanXy::seed_params)
-      .def("predict", &KalmanXy::predict, nb::arg("v_m_s"), nb::arg("yaw_rate_rad_s"), nb::arg("dt_s"))
-      .def("update_gps", &KalmanXy::update_gps, nb::arg("x_m"), nb::arg("y_m"), nb::arg("sigma_m") = 0.0f)
-      .def("update_heading", &KalmanXy::update_heading, nb::arg("yaw_rad"), nb::arg("sigma_rad") = 0.0f)
-      .def("reset", &KalmanXy::reset, nb::arg("pose"), nb::arg("sigma_m") = 0.0f)
+  def_observer(cls);
+  cls.def("reset", &KalmanXy::reset, nb::arg("pose"), nb::arg("sigma_m") = 0.0f)
       .def("pose", &KalmanXy::pose)
       .def("covariance", [](const KalmanXy& k) { return rows_of(k.covariance()); },
            "Position covariance [[xx, xy], [yx, yy]] [m^2].")
-      .def("last_innovation_chi2", &KalmanXy::last_innovation_chi2)
-      .def("status", &KalmanXy::status, nb::rv_policy::copy)
-      .def("params", &KalmanXy::params, nb::rv_policy::copy);
-  cls.attr("Params") = s.attr("KalmanXyParams");
-  cls.attr("Variant") = s.attr("KalmanXyVariant");
+      .def("last_innovation_chi2", &KalmanXy::last_innovation_chi2);
+  def_status_and_aliases(cls);
 }
 
 void bind_ekf(nb::module_& s) {
@@ -197,52 +183,35 @@ void bind_ekf(nb::module_& s) {
   cls.attr("ROW_YAW") = static_cast<int>(Ekf::kRowYaw);
   cls.attr("ROWS_GPS") = static_cast<int>(Ekf::kRowsGps);
   cls.attr("ROWS_ALL") = static_cast<int>(Ekf::kRowsAll);
-  cls.def(nb::init<const EkfParams&, const Pose&>(), nb::arg("params") = EkfParams(), nb::arg("initial") = Pose())
-      .def_static("default_params", &Ekf::default_params)
-      .def_static("seed_params", &Ekf::seed_params)
-      .def("predict", &Ekf::predict, nb::arg("v_m_s"), nb::arg("yaw_rate_rad_s"), nb::arg("dt_s"))
-      .def("update_gps", &Ekf::update_gps, nb::arg("x_m"), nb::arg("y_m"), nb::arg("sigma_m") = 0.0f)
-      .def("update_heading", &Ekf::update_heading, nb::arg("yaw_rad"), nb::arg("sigma_rad") = 0.0f)
-      .def(
-          "update",
-          [](Ekf& e, uint8_t rows, const std::array<float, 3>& y, const std::array<float, 3>& sigma) {
-            return e.update(rows, y.data(), sigma.data());
-          },
-          nb::arg("rows"), nb::arg("y"), nb::arg("sigma"),
-          "Update with the rows in `rows` (ROW_* bits); y and sigma indexed (x, y, phi).")
+  def_observer(cls);
+  cls.def(
+         "update",
+         [](Ekf& e, uint8_t rows, const std::array<float, 3>& y, const std::array<float, 3>& sigma) {
+           return e.update(rows, y.data(), sigma.data());
+         },
+         nb::arg("rows"), nb::arg("y"), nb::arg("sigma"),
+         "Update with the rows in `rows` (ROW_* bits); y and sigma indexed (x, y, phi).")
       .def("reset", &Ekf::reset, nb::arg("pose"), nb::arg("sigma_m") = 0.0f, nb::arg("sigma_yaw_rad") = 0.0f)
       .def("pose", &Ekf::pose)
       .def("covariance", [](const Ekf& e) { return rows_of(e.covariance()); },
            "State covariance, order (x, y, phi), as a list of rows.")
-      .def("last_innovation_chi2", &Ekf::last_innovation_chi2)
-      .def("status", &Ekf::status, nb::rv_policy::copy)
-      .def("params", &Ekf::params, nb::rv_policy::copy);
-  cls.attr("Params") = s.attr("EkfParams");
-  cls.attr("Variant") = s.attr("EkfVariant");
+      .def("last_innovation_chi2", &Ekf::last_innovation_chi2);
+  def_status_and_aliases(cls);
 }
 
 void bind_gps_locator(nb::module_& s) {
   bind_variant<GpsLocatorVariant>(s, "GpsLocatorVariant");
   ROVER_BIND_STRUCT(s, GpsLocatorParams, ROVER_GPS_LOCATOR_PARAMS);
   nb::class_<GpsLocator> cls(s, "GpsLocator", "The seed's locator: mean start position from GPS + odometry.");
-  cls.def(nb::init<const GpsLocatorParams&, const Pose&>(), nb::arg("params") = GpsLocatorParams(),
-          nb::arg("initial") = Pose())
-      .def_static("default_params", &GpsLocator::default_params)
-      .def_static("seed_params", &GpsLocator::seed_params)
-      .def("predict", &GpsLocator::predict, nb::arg("v_m_s"), nb::arg("yaw_rate_rad_s"), nb::arg("dt_s"))
-      .def("update_gps", &GpsLocator::update_gps, nb::arg("x_m"), nb::arg("y_m"), nb::arg("sigma_m") = 0.0f)
-      .def("update_heading", &GpsLocator::update_heading, nb::arg("yaw_rad"), nb::arg("sigma_rad") = 0.0f)
-      .def("reset", &GpsLocator::reset, nb::arg("pose"))
+  def_observer(cls);
+  cls.def("reset", &GpsLocator::reset, nb::arg("pose"))
       .def("pose", &GpsLocator::pose)
       .def("start_x_m", &GpsLocator::start_x_m)
       .def("start_y_m", &GpsLocator::start_y_m)
       .def("displacement_x_m", &GpsLocator::displacement_x_m)
       .def("displacement_y_m", &GpsLocator::displacement_y_m)
-      .def("samples", &GpsLocator::samples)
-      .def("status", &GpsLocator::status, nb::rv_policy::copy)
-      .def("params", &GpsLocator::params, nb::rv_policy::copy);
-  cls.attr("Params") = s.attr("GpsLocatorParams");
-  cls.attr("Variant") = s.attr("GpsLocatorVariant");
+      .def("samples", &GpsLocator::samples);
+  def_status_and_aliases(cls);
 }
 
 }  // namespace

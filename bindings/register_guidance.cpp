@@ -9,14 +9,12 @@
 #include <nanobind/stl/vector.h>
 
 #include <optional>
-#include <sstream>
 #include <string>
 #include <tuple>
-#include <type_traits>
 #include <vector>
 
+#include "helpers.h"
 #include "register.h"
-#include "repr.h"
 #include "rover/guidance/line_follower.h"
 #include "rover/guidance/potential_field.h"
 
@@ -32,7 +30,7 @@ using XY = std::tuple<float, float>;
 XY to_xy(const Vec2& v) { return std::make_tuple(v.x, v.y); }
 Vec2 to_vec(const XY& t) { return Vec2(std::get<0>(t), std::get<1>(t)); }
 
-// One list of fields per struct drives both def_rw and __repr__: LIST(X, Type) expands X(Type, f).
+// One field list per struct drives its attributes and __repr__ (helpers.h).
 #define ROVER_POTENTIAL_FIELD_PARAMS(X, T)                                                                   \
   X(T, variant) X(T, attraction_gain_m_s) X(T, quadratic_radius_m) X(T, speed_max_m_s) X(T, reach_distance_m) \
   X(T, reach_release_m) X(T, repulsion_gain) X(T, influence_distance_m) X(T, unseen_influence_distance_m)     \
@@ -54,23 +52,6 @@ Vec2 to_vec(const XY& t) { return Vec2(std::get<0>(t), std::get<1>(t)); }
 #define ROVER_LINE_TRANSITION(X, T)                                                                          \
   X(T, from_mask) X(T, now_value) X(T, now_mask) X(T, prev_value) X(T, prev_mask) X(T, cond_value)            \
   X(T, cond_mask) X(T, next) X(T, default_side)
-
-#define ROVER_DEF_RW(T, f) cls.def_rw(#f, &T::f);
-#define ROVER_DEF_RO(T, f) cls.def_ro(#f, &T::f);
-#define ROVER_REPR(T, f) r.field(#f, v.f);
-
-// Binds a plain struct: default constructor, read-write fields, __repr__; yields the class_.
-#define ROVER_BIND_STRUCT(module, Type, FIELDS)                   \
-  [&]() {                                                         \
-    auto cls = nb::class_<Type>(module, #Type).def(nb::init<>()); \
-    FIELDS(ROVER_DEF_RW, Type)                                    \
-    cls.def("__repr__", [](const Type& v) {                       \
-      Repr r(#Type);                                              \
-      FIELDS(ROVER_REPR, Type)                                    \
-      return r.str();                                             \
-    });                                                           \
-    return cls;                                                   \
-  }()
 
 void bind_potential_field(nb::module_& g) {
   nb::enum_<FieldVariant>(g, "FieldVariant")
@@ -201,15 +182,8 @@ void bind_line_follower(nb::module_& g) {
   nb::enum_<LineSide>(g, "LineSide").value("right", LineSide::kRight).value("left", LineSide::kLeft);
   g.def("line_state_name", &line_state_name, nb::arg("state"));
 
-  {
-    auto cls = nb::class_<LineTransition>(g, "LineTransition", "One row of a line-follower table (read only).");
-    ROVER_LINE_TRANSITION(ROVER_DEF_RO, LineTransition)
-    cls.def("__repr__", [](const LineTransition& v) {
-      Repr r("LineTransition");
-      ROVER_LINE_TRANSITION(ROVER_REPR, LineTransition)
-      return r.str();
-    });
-  }
+  ROVER_DEF_FIELDS(nb::class_<LineTransition>(g, "LineTransition", "One row of a line-follower table (read only)."),
+                   LineTransition, ROVER_LINE_TRANSITION, ROVER_DEF_RO);
   g.def(
       "line_table",
       [](LineVariant variant) {

@@ -10,14 +10,12 @@
 
 #include <cstdint>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <tuple>
-#include <type_traits>
 
+#include "helpers.h"
 #include "register.h"
-#include "repr.h"
 #include "rover/link/frame_codec.h"
 #include "rover/link/frames.h"
 #include "rover/link/link_monitor.h"
@@ -25,12 +23,12 @@
 #include "rover/util/crc16.h"
 
 namespace nb = nanobind;
-using megarover_bindings::Repr;
+using megarover_bindings::bytes_ptr;
 using namespace rover::link;
 
 namespace {
 
-// One list of fields per struct drives def_rw / def_ro and __repr__: LIST(X, Type) expands X(Type, f).
+// One field list per struct drives its attributes and __repr__ (helpers.h).
 #define ROVER_SENSOR_FRAME(X, T)                                                                          \
   X(T, seq) X(T, t_ms) X(T, v_left_m_s) X(T, v_right_m_s) X(T, ticks_left) X(T, ticks_right)              \
   X(T, yaw_rate_rad_s) X(T, yaw_rad) X(T, compass_yaw_rad) X(T, compass_valid) X(T, gyro_valid)           \
@@ -45,25 +43,6 @@ namespace {
 #define ROVER_LINK_COUNTERS(X, T) \
   X(T, ok) X(T, lost) X(T, duplicates) X(T, bad_length) X(T, bad_crc) X(T, bad_version) X(T, bad_type) X(T, bad_value)
 #define ROVER_UART_COUNTERS(X, T) X(T, packets) X(T, overflows) X(T, malformed)
-
-#define ROVER_DEF_RW(T, f) cls.def_rw(#f, &T::f);
-#define ROVER_DEF_RO(T, f) cls.def_ro(#f, &T::f);
-#define ROVER_REPR(T, f) r.field(#f, v.f);
-
-// Binds a plain struct: default constructor, fields (DEF = ROVER_DEF_RW / ROVER_DEF_RO), __repr__.
-#define ROVER_BIND_STRUCT(module, Type, FIELDS, DEF)              \
-  [&]() {                                                         \
-    auto cls = nb::class_<Type>(module, #Type).def(nb::init<>()); \
-    FIELDS(DEF, Type)                                             \
-    cls.def("__repr__", [](const Type& v) {                       \
-      Repr r(#Type);                                              \
-      FIELDS(ROVER_REPR, Type)                                    \
-      return r.str();                                             \
-    });                                                           \
-    return cls;                                                   \
-  }()
-
-const uint8_t* bytes_ptr(const nb::bytes& b) { return reinterpret_cast<const uint8_t*>(b.c_str()); }
 
 // encode_*_frame() -> bytes; the C++ 0 return (undefined enum value) becomes ValueError.
 template <typename Frame, size_t (*Encode)(const Frame&, uint8_t*, size_t)>
@@ -130,9 +109,9 @@ void register_link(nb::module_& m) {
       .value("bad_type", DecodeStatus::kBadType)
       .value("bad_value", DecodeStatus::kBadValue);
 
-  ROVER_BIND_STRUCT(s, SensorFrame, ROVER_SENSOR_FRAME, ROVER_DEF_RW);
-  ROVER_BIND_STRUCT(s, GpsFrame, ROVER_GPS_FRAME, ROVER_DEF_RW);
-  ROVER_BIND_STRUCT(s, StatusFrame, ROVER_STATUS_FRAME, ROVER_DEF_RW);
+  ROVER_BIND_STRUCT(s, SensorFrame, ROVER_SENSOR_FRAME);
+  ROVER_BIND_STRUCT(s, GpsFrame, ROVER_GPS_FRAME);
+  ROVER_BIND_STRUCT(s, StatusFrame, ROVER_STATUS_FRAME);
 
   s.def("decode_status_name", &decode_status_name, nb::arg("status"), "Short name: 'ok', 'bad_crc', ...");
   s.def("frame_size", &frame_size, nb::arg("type"), "Encoded size of a frame type byte [bytes]; 0 if unknown.");
@@ -167,7 +146,7 @@ void register_link(nb::module_& m) {
       nb::arg("data"),
       "Frame CRC-16 (poly 0xC107, init 0xFFFF, no reflection, xorout 0) of the bytes; sent high byte first.");
 
-  ROVER_BIND_STRUCT(s, LinkCounters, ROVER_LINK_COUNTERS, ROVER_DEF_RO).def("rejected", &LinkCounters::rejected);
+  ROVER_BIND_STRUCT_RO(s, LinkCounters, ROVER_LINK_COUNTERS).def("rejected", &LinkCounters::rejected);
   nb::class_<LinkMonitor>(s, "LinkMonitor", "Receiver-side counts: accepted, lost (sequence gaps), rejects by reason.")
       .def(nb::init<>())
       .def("record", &LinkMonitor::record, nb::arg("status"), nb::arg("seq"))
@@ -194,7 +173,7 @@ void register_link(nb::module_& m) {
         return nb::bytes(out.data(), n);
       },
       nb::arg("frame"), "0x00 + COBS(frame) + 0x00, as sent on the UART link.");
-  ROVER_BIND_STRUCT(s, UartDeframerCounters, ROVER_UART_COUNTERS, ROVER_DEF_RO);
+  ROVER_BIND_STRUCT_RO(s, UartDeframerCounters, ROVER_UART_COUNTERS);
   nb::class_<UartDeframer>(s, "UartDeframer", "Streaming COBS decoder: push received bytes one at a time.")
       .def(nb::init<>())
       .def("push", &UartDeframer::push, nb::arg("byte"), "Feed one byte; True when it completed a packet.")

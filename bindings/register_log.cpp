@@ -9,20 +9,17 @@
 
 #include <cstdint>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <tuple>
-#include <type_traits>
 #include <vector>
 
+#include "helpers.h"
 #include "register.h"
-#include "repr.h"
 #include "rover/log/log_name.h"
 #include "rover/log/log_record.h"
 
 namespace nb = nanobind;
-using megarover_bindings::Repr;
 using namespace rover::log;
 
 namespace {
@@ -37,9 +34,6 @@ namespace {
   X(T, mode) X(T, observer) X(T, failsafe) X(T, guidance_state) X(T, target_x_m) X(T, target_y_m)           \
   X(T, link_lost) X(T, link_rejected)
 #define ROVER_COLUMN_SPEC(X, T) X(T, name) X(T, kind) X(T, decimals) X(T, min_raw) X(T, max_raw)
-
-#define ROVER_DEF_RW(T, f) cls.def_rw(#f, &T::f);
-#define ROVER_REPR(T, f) r.field(#f, v.f);
 
 }  // namespace
 
@@ -58,17 +52,17 @@ void register_log(nb::module_& m) {
       .value("unsigned", ColumnKind::kUnsigned)
       .value("integer", ColumnKind::kInteger)
       .value("real", ColumnKind::kReal);
-  nb::class_<ColumnSpec>(s, "ColumnSpec", "One column of the log table; ranges in raw units (value * 10**decimals).")
-      .def_prop_ro("name", [](const ColumnSpec& c) { return std::string(c.name); })
-      .def_ro("kind", &ColumnSpec::kind)
-      .def_ro("decimals", &ColumnSpec::decimals)
-      .def_ro("min_raw", &ColumnSpec::min_raw)
-      .def_ro("max_raw", &ColumnSpec::max_raw)
-      .def("__repr__", [](const ColumnSpec& v) {
-        Repr r("ColumnSpec");
-        ROVER_COLUMN_SPEC(ROVER_REPR, ColumnSpec)
-        return r.str();
-      });
+  {
+    // name is a C string: a str property rather than a plain field (the __repr__ quotes it too).
+    auto cls = nb::class_<ColumnSpec>(s, "ColumnSpec",
+                                      "One column of the log table; ranges in raw units (value * 10**decimals).")
+                   .def_prop_ro("name", [](const ColumnSpec& c) { return std::string(c.name); })
+                   .def_ro("kind", &ColumnSpec::kind)
+                   .def_ro("decimals", &ColumnSpec::decimals)
+                   .def_ro("min_raw", &ColumnSpec::min_raw)
+                   .def_ro("max_raw", &ColumnSpec::max_raw);
+    ROVER_DEF_REPR(cls, ColumnSpec, ROVER_COLUMN_SPEC);
+  }
   s.def(
       "column_spec",
       [](uint8_t i) {
@@ -77,15 +71,7 @@ void register_log(nb::module_& m) {
       },
       nb::arg("i"), nb::rv_policy::copy, "Column i of the table (0 <= i < COLUMN_COUNT).");
 
-  {
-    auto cls = nb::class_<LogRecord>(s, "LogRecord").def(nb::init<>());
-    ROVER_LOG_RECORD(ROVER_DEF_RW, LogRecord)
-    cls.def("__repr__", [](const LogRecord& v) {
-      Repr r("LogRecord");
-      ROVER_LOG_RECORD(ROVER_REPR, LogRecord)
-      return r.str();
-    });
-  }
+  ROVER_BIND_STRUCT(s, LogRecord, ROVER_LOG_RECORD);
 
   nb::enum_<ParseStatus>(s, "ParseStatus")
       .value("ok", ParseStatus::kOk)

@@ -6,23 +6,20 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/tuple.h>
 
-#include <sstream>
 #include <string>
 #include <tuple>
-#include <type_traits>
 
+#include "helpers.h"
 #include "register.h"
-#include "repr.h"
 #include "rover/sensing/geodetic.h"
 #include "rover/sensing/nmea_parser.h"
 
 namespace nb = nanobind;
-using megarover_bindings::Repr;
 using namespace rover::sensing;
 
 namespace {
 
-// One list of fields per struct drives both def_rw and __repr__: LIST(X, Type) expands X(Type, f).
+// One field list per struct drives its attributes and __repr__ (helpers.h).
 #define ROVER_GEO_POINT(X, T) X(T, lat_e7) X(T, lon_e7)
 #define ROVER_GEODETIC_PARAMS(X, T) X(T, earth_radius_m) X(T, origin_lat_e7) X(T, origin_lon_e7)
 #define ROVER_NMEA_TIME(X, T) X(T, hour) X(T, minute) X(T, second) X(T, millisecond) X(T, valid)
@@ -49,22 +46,6 @@ namespace {
   X(T, truncated) X(T, noise_bytes)
 #define ROVER_NMEA_PARSER_PARAMS(X, T) X(T, max_sentence_chars)
 
-#define ROVER_NMEA_DEF_RW(T, f) cls.def_rw(#f, &T::f);
-#define ROVER_NMEA_REPR(T, f) r.field(#f, v.f);
-
-// Binds a plain struct: default constructor, read-write fields, __repr__; yields the class_.
-#define ROVER_NMEA_BIND_STRUCT(module, Type, FIELDS, DOC)                \
-  [&]() {                                                                \
-    auto cls = nb::class_<Type>(module, #Type, DOC).def(nb::init<>());   \
-    FIELDS(ROVER_NMEA_DEF_RW, Type)                                      \
-    cls.def("__repr__", [](const Type& v) {                              \
-      Repr r(#Type);                                                     \
-      FIELDS(ROVER_NMEA_REPR, Type)                                      \
-      return r.str();                                                    \
-    });                                                                  \
-    return cls;                                                          \
-  }()
-
 // The sensing submodule may already exist (register_sensing runs first in _core.cpp); reuse it.
 nb::module_ sensing_module(nb::module_& m) {
   if (nb::hasattr(m, "sensing")) return nb::borrow<nb::module_>(m.attr("sensing"));
@@ -73,11 +54,11 @@ nb::module_ sensing_module(nb::module_& m) {
 
 void bind_geodetic(nb::module_& s) {
   s.attr("E7_PER_DEG") = kE7PerDeg;
-  ROVER_NMEA_BIND_STRUCT(s, GeoPoint, ROVER_GEO_POINT, "Latitude/longitude in 1e-7 deg (north, east positive).")
+  ROVER_BIND_STRUCT_DOC(s, GeoPoint, ROVER_GEO_POINT, "Latitude/longitude in 1e-7 deg (north, east positive).")
       .def(nb::init<int32_t, int32_t>(), nb::arg("lat_e7"), nb::arg("lon_e7"))
       .def("__eq__", [](const GeoPoint& a, const GeoPoint& b) { return a.lat_e7 == b.lat_e7 && a.lon_e7 == b.lon_e7; });
-  ROVER_NMEA_BIND_STRUCT(s, GeodeticParams, ROVER_GEODETIC_PARAMS,
-                         "R_E [m] and origin [1e-7 deg] of the local ENU plane (MODEL.md section 12).");
+  ROVER_BIND_STRUCT_DOC(s, GeodeticParams, ROVER_GEODETIC_PARAMS,
+                        "R_E [m] and origin [1e-7 deg] of the local ENU plane (MODEL.md section 12).");
   s.def("lon_diff_e7", &lon_diff_e7, nb::arg("a_lon_e7"), nb::arg("b_lon_e7"),
         "Longitude difference a - b wrapped to (-180e7, 180e7] [1e-7 deg].");
   nb::class_<GeodeticConverter>(s, "GeodeticConverter",
@@ -120,18 +101,18 @@ void bind_nmea(nb::module_& s) {
       .value("bd", NmeaTalker::kBd)
       .value("gb", NmeaTalker::kGb);
 
-  ROVER_NMEA_BIND_STRUCT(s, NmeaTime, ROVER_NMEA_TIME, "UTC time of day (valid False when the field was empty).");
-  ROVER_NMEA_BIND_STRUCT(s, NmeaDate, ROVER_NMEA_DATE, "UTC date (valid False when unknown).");
-  ROVER_NMEA_BIND_STRUCT(s, GgaData, ROVER_GGA_DATA, "GGA fix data; NaN floats for empty fields.");
-  ROVER_NMEA_BIND_STRUCT(s, RmcData, ROVER_RMC_DATA, "RMC recommended minimum; speed [m/s], course [deg].");
-  ROVER_NMEA_BIND_STRUCT(s, VtgData, ROVER_VTG_DATA, "VTG course and speed over ground.");
-  ROVER_NMEA_BIND_STRUCT(s, GsaData, ROVER_GSA_DATA, "GSA DOPs and active satellites.");
-  ROVER_NMEA_BIND_STRUCT(s, GllData, ROVER_GLL_DATA, "GLL geographic position.");
-  ROVER_NMEA_BIND_STRUCT(s, GnsData, ROVER_GNS_DATA, "GNS multi-constellation fix data.");
-  ROVER_NMEA_BIND_STRUCT(s, ZdaData, ROVER_ZDA_DATA, "ZDA UTC time and date.");
-  ROVER_NMEA_BIND_STRUCT(s, NmeaFix, ROVER_NMEA_FIX, "Receiver state merged from the accepted sentences.");
-  ROVER_NMEA_BIND_STRUCT(s, NmeaCounters, ROVER_NMEA_COUNTERS, "Accepted sentences and rejections by reason.");
-  ROVER_NMEA_BIND_STRUCT(s, NmeaParserParams, ROVER_NMEA_PARSER_PARAMS, "Longest accepted sentence after '$'.");
+  ROVER_BIND_STRUCT_DOC(s, NmeaTime, ROVER_NMEA_TIME, "UTC time of day (valid False when the field was empty).");
+  ROVER_BIND_STRUCT_DOC(s, NmeaDate, ROVER_NMEA_DATE, "UTC date (valid False when unknown).");
+  ROVER_BIND_STRUCT_DOC(s, GgaData, ROVER_GGA_DATA, "GGA fix data; NaN floats for empty fields.");
+  ROVER_BIND_STRUCT_DOC(s, RmcData, ROVER_RMC_DATA, "RMC recommended minimum; speed [m/s], course [deg].");
+  ROVER_BIND_STRUCT_DOC(s, VtgData, ROVER_VTG_DATA, "VTG course and speed over ground.");
+  ROVER_BIND_STRUCT_DOC(s, GsaData, ROVER_GSA_DATA, "GSA DOPs and active satellites.");
+  ROVER_BIND_STRUCT_DOC(s, GllData, ROVER_GLL_DATA, "GLL geographic position.");
+  ROVER_BIND_STRUCT_DOC(s, GnsData, ROVER_GNS_DATA, "GNS multi-constellation fix data.");
+  ROVER_BIND_STRUCT_DOC(s, ZdaData, ROVER_ZDA_DATA, "ZDA UTC time and date.");
+  ROVER_BIND_STRUCT_DOC(s, NmeaFix, ROVER_NMEA_FIX, "Receiver state merged from the accepted sentences.");
+  ROVER_BIND_STRUCT_DOC(s, NmeaCounters, ROVER_NMEA_COUNTERS, "Accepted sentences and rejections by reason.");
+  ROVER_BIND_STRUCT_DOC(s, NmeaParserParams, ROVER_NMEA_PARSER_PARAMS, "Longest accepted sentence after '$'.");
 
   nb::class_<NmeaParser>(s, "NmeaParser", "Byte-by-byte NMEA 0183 parser (GGA RMC VTG GSA GLL GNS ZDA).")
       .def(nb::init<const NmeaParserParams&>(), nb::arg("params") = NmeaParserParams())

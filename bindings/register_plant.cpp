@@ -7,21 +7,16 @@
 #include <sstream>
 #include <utility>
 
+#include "helpers.h"
 #include "register.h"
 #include "sim/plant/open_loop.h"
 #include "sim/plant/skid_steer_plant.h"
 
 namespace nb = nanobind;
+using megarover_bindings::to_numpy;
 using namespace rover::sim;
 
 namespace {
-
-template <typename T>
-nb::ndarray<nb::numpy, T, nb::ndim<1>> to_numpy(std::vector<T>&& values) {
-  auto* owned = new std::vector<T>(std::move(values));
-  nb::capsule owner(owned, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
-  return nb::ndarray<nb::numpy, T, nb::ndim<1>>(owned->data(), {owned->size()}, owner);
-}
 
 std::string repr_params(const PlantParams& p) {
   std::ostringstream os;

@@ -7,13 +7,11 @@
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/tuple.h>
 
-#include <sstream>
 #include <string>
 #include <tuple>
-#include <type_traits>
 
+#include "helpers.h"
 #include "register.h"
-#include "repr.h"
 #include "rover/sensing/compass.h"
 #include "rover/sensing/encoder_speed.h"
 #include "rover/sensing/gyro.h"
@@ -26,7 +24,7 @@ using namespace rover::sensing;
 
 namespace {
 
-// One list of fields per struct drives both def_rw and __repr__: LIST(X, Type) expands X(Type, f).
+// One field list per struct drives its attributes and __repr__ (helpers.h).
 #define ROVER_ENCODER_SPEED_PARAMS(X, T) \
   X(T, slots) X(T, edges_per_slot) X(T, wheel_radius_m) X(T, debounce_us) X(T, window_us) X(T, timeout_us) \
   X(T, whole_slots) X(T, seed_window_us) X(T, variant)
@@ -44,22 +42,6 @@ namespace {
 #define ROVER_COMPASS_READING(X, T)                                                                       \
   X(T, forward_ut) X(T, left_ut) X(T, up_ut) X(T, horizontal_ut) X(T, heading_rad) X(T, yaw_rad) X(T, valid) \
   X(T, disturbed)
-
-#define ROVER_DEF_RW(T, f) cls.def_rw(#f, &T::f);
-#define ROVER_REPR(T, f) r.field(#f, v.f);
-
-// Binds a plain struct: default constructor, read-write fields, __repr__; yields the class_.
-#define ROVER_BIND_STRUCT(module, Type, FIELDS)                   \
-  [&]() {                                                         \
-    auto cls = nb::class_<Type>(module, #Type).def(nb::init<>()); \
-    FIELDS(ROVER_DEF_RW, Type)                                    \
-    cls.def("__repr__", [](const Type& v) {                       \
-      Repr r(#Type);                                              \
-      FIELDS(ROVER_REPR, Type)                                    \
-      return r.str();                                             \
-    });                                                           \
-    return cls;                                                   \
-  }()
 
 void bind_encoder_speed(nb::module_& s) {
   nb::enum_<EncoderSpeedVariant>(s, "EncoderSpeedVariant")

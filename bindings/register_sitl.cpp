@@ -23,8 +23,8 @@
 #include <utility>
 #include <vector>
 
+#include "helpers.h"
 #include "register.h"
-#include "repr.h"
 #include "sim/link/link_channel.h"
 #include "sim/sensors/sensor_suite.h"
 #include "sim/sitl/sim_config.h"
@@ -44,12 +44,13 @@ NB_MAKE_OPAQUE(std::vector<rover::sim::GpsJumpWindow>)
 NB_MAKE_OPAQUE(std::vector<rover::sim::SonarDropoutWindow>)
 
 namespace nb = nanobind;
-using megarover_bindings::Repr;
+using megarover_bindings::to_numpy;
 using namespace rover::sim;
 
 namespace {
 
-// One list of fields per struct drives def_rw, __repr__ and (small structs) the keyword __init__.
+// One field list per struct drives its attributes, __repr__ and (small structs) the keyword __init__
+// (helpers.h).
 #define SITL_LINK_WINDOW(X, T) X(T, start_s) X(T, end_s)
 #define SITL_LINK_PARAMS(X, T)                                                                                \
   X(T, latency_us) X(T, frame_loss_rate) X(T, byte_error_rate) X(T, byte_error_start_s) X(T, byte_error_end_s) \
@@ -92,42 +93,6 @@ namespace {
   X(T, board) X(T, sensor_board) X(T, motor_board) X(T, world) X(T, noise) X(T, sensor_faults) X(T, link)     \
   X(T, record_period_s) X(T, record_log) X(T, robot_length_m) X(T, robot_width_m) X(T, target_tolerance_m)   \
   X(T, stop_on_collision) X(T, stop_after_reached_s)
-
-#define SITL_DEF_RW(T, f) cls.def_rw(#f, &T::f);
-#define SITL_DEF_RO(T, f) cls.def_ro(#f, &T::f);
-#define SITL_REPR(T, f) r.field(#f, v.f);
-#define SITL_ARG(T, f) , nb::arg(#f) = T{}.f
-#define SITL_PARAM(T, f) , decltype(T::f) f
-#define SITL_SET(T, f) self->f = f;
-
-// Plain struct: default constructor, read-write fields, __repr__; yields the class_.
-#define SITL_BIND_STRUCT(module, Type, FIELDS)                    \
-  [&]() {                                                         \
-    auto cls = nb::class_<Type>(module, #Type).def(nb::init<>()); \
-    FIELDS(SITL_DEF_RW, Type)                                     \
-    cls.def("__repr__", [](const Type& v) {                       \
-      Repr r(#Type);                                              \
-      FIELDS(SITL_REPR, Type)                                     \
-      return r.str();                                             \
-    });                                                           \
-    return cls;                                                   \
-  }()
-
-// Small value struct: also a keyword constructor Type(field=..., ...) with the C++ defaults.
-#define SITL_KW_INIT(cls, Type, FIELDS)                                               \
-  cls.def(                                                                            \
-      "__init__",                                                                     \
-      [](Type* self FIELDS(SITL_PARAM, Type)) {                                       \
-        new (self) Type();                                                            \
-        FIELDS(SITL_SET, Type)                                                        \
-      } FIELDS(SITL_ARG, Type))
-
-template <typename T>
-nb::ndarray<nb::numpy, T, nb::ndim<1>> to_numpy(std::vector<T>&& values) {
-  auto* owned = new std::vector<T>(std::move(values));
-  nb::capsule owner(owned, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
-  return nb::ndarray<nb::numpy, T, nb::ndim<1>>(owned->data(), {owned->size()}, owner);
-}
 
 nb::dict stats_dict(const LinkStats& s) {
   nb::dict d;
@@ -206,53 +171,30 @@ void register_sitl(nb::module_& m) {
   auto s = m.def_submodule("sitl", "Software in the loop: link transport, world, sensor synthesis, stepper");
 
   // ---- link ----
-  {
-    auto cls = SITL_BIND_STRUCT(s, LinkWindow, SITL_LINK_WINDOW);
-    SITL_KW_INIT(cls, LinkWindow, SITL_LINK_WINDOW);
-    cls.def("contains", &LinkWindow::contains, nb::arg("t_s"));
-  }
+  ROVER_BIND_VALUE_STRUCT(s, LinkWindow, SITL_LINK_WINDOW).def("contains", &LinkWindow::contains, nb::arg("t_s"));
   nb::bind_vector<std::vector<LinkWindow>>(s, "LinkWindowList");
-  SITL_BIND_STRUCT(s, LinkParams, SITL_LINK_PARAMS);
+  ROVER_BIND_STRUCT(s, LinkParams, SITL_LINK_PARAMS);
   {
-    auto cls = nb::class_<LinkStats>(s, "LinkStats");
-    SITL_LINK_STATS(SITL_DEF_RO, LinkStats)
+    // Read-only counts, no constructor; dropped() comes before __repr__.
+    auto cls = nb::class_<LinkStats>(s, "LinkStats") SITL_LINK_STATS(ROVER_DEF_RO, LinkStats);
     cls.def("dropped", &LinkStats::dropped);
-    cls.def("__repr__", [](const LinkStats& v) {
-      Repr r("LinkStats");
-      SITL_LINK_STATS(SITL_REPR, LinkStats)
-      return r.str();
-    });
+    ROVER_DEF_REPR(cls, LinkStats, SITL_LINK_STATS);
   }
   s.def("validate_link", [](const LinkParams& p) { validate(p); }, nb::arg("params"),
         "Raise ValueError naming the first bad LinkParams field.");
 
   // ---- world ----
-  {
-    auto cls = SITL_BIND_STRUCT(s, Box, SITL_BOX);
-    SITL_KW_INIT(cls, Box, SITL_BOX);
-  }
-  {
-    auto cls = SITL_BIND_STRUCT(s, Circle, SITL_CIRCLE);
-    SITL_KW_INIT(cls, Circle, SITL_CIRCLE);
-  }
-  {
-    auto cls = SITL_BIND_STRUCT(s, Wall, SITL_WALL);
-    SITL_KW_INIT(cls, Wall, SITL_WALL);
-  }
-  {
-    auto cls = SITL_BIND_STRUCT(s, TapePath, SITL_TAPE);
-    SITL_KW_INIT(cls, TapePath, SITL_TAPE);
-  }
-  {
-    auto cls = SITL_BIND_STRUCT(s, MagneticRegion, SITL_MAGNETIC);
-    SITL_KW_INIT(cls, MagneticRegion, SITL_MAGNETIC);
-  }
+  ROVER_BIND_VALUE_STRUCT(s, Box, SITL_BOX);
+  ROVER_BIND_VALUE_STRUCT(s, Circle, SITL_CIRCLE);
+  ROVER_BIND_VALUE_STRUCT(s, Wall, SITL_WALL);
+  ROVER_BIND_VALUE_STRUCT(s, TapePath, SITL_TAPE);
+  ROVER_BIND_VALUE_STRUCT(s, MagneticRegion, SITL_MAGNETIC);
   nb::bind_vector<std::vector<Box>>(s, "BoxList");
   nb::bind_vector<std::vector<Circle>>(s, "CircleList");
   nb::bind_vector<std::vector<Wall>>(s, "WallList");
   nb::bind_vector<std::vector<TapePath>>(s, "TapePathList");
   nb::bind_vector<std::vector<MagneticRegion>>(s, "MagneticRegionList");
-  SITL_BIND_STRUCT(s, World, SITL_WORLD)
+  ROVER_BIND_STRUCT(s, World, SITL_WORLD)
       .def(
           "raycast",
           [](const World& w, double x, double y, double angle_rad, double max_range_m) {
@@ -278,27 +220,17 @@ void register_sitl(nb::module_& m) {
       .def("magnetic_deflection_rad", &World::magnetic_deflection_rad, nb::arg("x"), nb::arg("y"));
 
   // ---- sensors ----
-  SITL_BIND_STRUCT(s, SensorNoise, SITL_SENSOR_NOISE);
-  {
-    auto cls = SITL_BIND_STRUCT(s, FaultWindow, SITL_FAULT_WINDOW);
-    SITL_KW_INIT(cls, FaultWindow, SITL_FAULT_WINDOW);
-    cls.def("contains", &FaultWindow::contains, nb::arg("t_s"));
-  }
-  {
-    auto cls = SITL_BIND_STRUCT(s, GpsJumpWindow, SITL_GPS_JUMP);
-    SITL_KW_INIT(cls, GpsJumpWindow, SITL_GPS_JUMP);
-  }
-  {
-    auto cls = SITL_BIND_STRUCT(s, SonarDropoutWindow, SITL_SONAR_DROPOUT);
-    SITL_KW_INIT(cls, SonarDropoutWindow, SITL_SONAR_DROPOUT);
-  }
+  ROVER_BIND_STRUCT(s, SensorNoise, SITL_SENSOR_NOISE);
+  ROVER_BIND_VALUE_STRUCT(s, FaultWindow, SITL_FAULT_WINDOW).def("contains", &FaultWindow::contains, nb::arg("t_s"));
+  ROVER_BIND_VALUE_STRUCT(s, GpsJumpWindow, SITL_GPS_JUMP);
+  ROVER_BIND_VALUE_STRUCT(s, SonarDropoutWindow, SITL_SONAR_DROPOUT);
   nb::bind_vector<std::vector<FaultWindow>>(s, "FaultWindowList");
   nb::bind_vector<std::vector<GpsJumpWindow>>(s, "GpsJumpWindowList");
   nb::bind_vector<std::vector<SonarDropoutWindow>>(s, "SonarDropoutWindowList");
-  SITL_BIND_STRUCT(s, SensorFaults, SITL_SENSOR_FAULTS);
+  ROVER_BIND_STRUCT(s, SensorFaults, SITL_SENSOR_FAULTS);
 
   // ---- run ----
-  SITL_BIND_STRUCT(s, SimConfig, SITL_SIM_CONFIG);
+  ROVER_BIND_STRUCT(s, SimConfig, SITL_SIM_CONFIG);
   s.def("validate", [](const SimConfig& c) { validate(c); }, nb::arg("config"),
         "Raise ValueError naming the first bad SimConfig field.");
   s.def(

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "common.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
@@ -26,6 +28,74 @@ char uart_role(const PinMap& pins, const std::string& role, char fallback) {
 }
 
 std::string tail(const std::string& s, size_t n) { return s.size() <= n ? s : s.substr(s.size() - n); }
+
+double wrap(double a) {
+  while (a > M_PI) a -= 2 * M_PI;
+  while (a <= -M_PI) a += 2 * M_PI;
+  return a;
+}
+
+bool start_board(Avr& avr, const Options& opt, uint16_t* paint_from) {
+  if (!avr.load(opt.elf, opt.freq_hz)) return false;
+  int64_t heap = avr.symbol("__heap_start");
+  if (heap < 0) heap = avr.symbol("__bss_end");
+  const uint16_t from = static_cast<uint16_t>(heap > 0 ? heap : 0x200);
+  avr.paint_ram(from);
+  avr.on_reset = [&avr, from] { avr.paint_ram(from); };
+  avr.watch_gpior0();
+  avr.emulate_pcint_jk();
+  avr.enable_profile(8);
+  avr.capture_uart('0');
+  *paint_from = from;
+  return true;
+}
+
+uint32_t schedule_board_commands(Avr& avr, const Options& opt) {
+  std::vector<std::string> board_commands = opt.commands;
+  if (opt.link == "uart") {
+    board_commands.push_back("link uart");
+    board_commands.push_back("reboot");
+  }
+  uint32_t expected_resets = 0;
+  for (const auto& c : board_commands) expected_resets += c == "reboot";
+  if (!board_commands.empty()) {
+    avr.at(avr.us_to_cycles(opt.commands_at_s * 1e6), [&avr, board_commands] {
+      for (const auto& c : board_commands) avr.uart_send('0', c + "\n");
+    });
+  }
+  return expected_resets;
+}
+
+bool run_board(Avr& avr, const Options& opt, uint64_t* query_at) {
+  avr.marker(0).ignore_before = avr.us_to_cycles(opt.warmup_s * 1e6);
+  avr.marker(1).ignore_before = avr.marker(0).ignore_before;
+  // The loop that prints the answer to the query is not part of the timing statistics.
+  const uint64_t at = avr.us_to_cycles(std::max(0.2, opt.seconds - 0.25) * 1e6);
+  avr.at(at, [&avr] { avr.uart_send('0', "status\n"); });
+  avr.marker(0).ignore_from = at;
+  avr.marker(1).ignore_from = at;
+  if (query_at != nullptr) *query_at = at;
+  return avr.run_until(avr.us_to_cycles(opt.seconds * 1e6));
+}
+
+void report_board(Json& report, Avr& avr, const Options& opt, const char* board, uint16_t paint_from) {
+  report["board"] = board;
+  report["cpu_state"] = avr.state_name();
+  report["resets"] = avr.resets();
+  // Boot: reset to the first entry into loop() (GPIOR0 bit 0).
+  const MarkerStats& loop = avr.marker(0);
+  report["boot_ms"] = loop.first_any_rise ? loop.first_any_rise * 1e3 / opt.freq_hz : -1.0;
+  report["timing"] = timing_json(avr, opt);
+  report["stack"] = stack_json(avr, paint_from);
+}
+
+int finish_report(Json& report, Avr& avr, const Checks& checks) {
+  report["console_tail"] = tail(avr.uart_text('0'), 1500);
+  report["board_status"] = parse_status_line(avr.uart_text('0'));
+  report["checks"] = checks.json();
+  report["checks_failed"] = checks.failed();
+  return checks.failed() ? 1 : 0;
+}
 
 Json parse_status_line(const std::string& console) {
   Json out = Json::object();

@@ -61,6 +61,28 @@ class Checks {
   int _failed{0};
 };
 
+// ---- the steps both board runs take ----
+
+/// Loads opt.elf and arms what every run uses: RAM painted from the heap start for the stack
+/// report (again after each reset), the GPIOR0 markers, the pin-change interrupts on J and K, PC
+/// profiling, and the console UART (0). False if the ELF does not load; *paint_from is the first
+/// painted address.
+bool start_board(Avr& avr, const Options& opt, uint16_t* paint_from);
+/// Sends opt.commands to the console at opt.commands_at_s, followed by "link uart" and "reboot"
+/// when opt.link is "uart" (a stored HAL setting the board applies at boot). Returns how many
+/// resets the commands ask for.
+uint32_t schedule_board_commands(Avr& avr, const Options& opt);
+/// Runs the board to opt.seconds. 0.25 s before the end (at 0.2 s at the earliest) it asks the
+/// board for its own counters (console "status"); the loop / step statistics leave out the warm-up
+/// and everything from that query on. *query_at (if not null) is the query's cycle; false if the
+/// CPU stopped.
+bool run_board(Avr& avr, const Options& opt, uint64_t* query_at);
+/// The report's first fields: board, cpu_state, resets, boot_ms, timing, stack.
+void report_board(Json& report, Avr& avr, const Options& opt, const char* board, uint16_t paint_from);
+/// The report's last fields: console tail, the board's "status" line, the checks. Returns the exit
+/// code: 1 if a check failed, else 0.
+int finish_report(Json& report, Avr& avr, const Checks& checks);
+
 /// Common part of the report: timing markers, stack, resets, console.
 Json timing_json(Avr& avr, const Options& opt);
 Json stack_json(Avr& avr, uint16_t paint_from);
@@ -71,6 +93,8 @@ std::string tail(const std::string& s, size_t max_chars);
 Json parse_status_line(const std::string& console);
 /// C++ symbol name without its argument list.
 std::string demangle(const std::string& name);
+/// Angle wrapped to (-pi, pi] [rad].
+double wrap(double a);
 std::string fmt(const char* f, ...) __attribute__((format(printf, 1, 2)));
 
 /// A UART named by a role: the header may give 2, '2' or "Serial2"-style numbers; '0'..'3'.

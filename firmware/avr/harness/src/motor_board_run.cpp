@@ -32,12 +32,6 @@ namespace {
 using rover::link::DecodeStatus;
 using rover::link::MotorDirection;
 
-double wrap(double a) {
-  while (a > M_PI) a -= 2 * M_PI;
-  while (a <= -M_PI) a += 2 * M_PI;
-  return a;
-}
-
 /// What the board's pins command for one tread.
 struct SideOut {
   MotorDir dir{MotorDir::kRelease};
@@ -126,17 +120,9 @@ struct AvrStatus {
 
 int run_motor_board(const Options& opt, Json& report) {
   Avr avr;
-  if (!avr.load(opt.elf, opt.freq_hz)) return 2;
+  uint16_t paint_from = 0;
+  if (!start_board(avr, opt, &paint_from)) return 2;
   const PinMap& pins = opt.pins;
-  int64_t heap = avr.symbol("__heap_start");
-  if (heap < 0) heap = avr.symbol("__bss_end");
-  const uint16_t paint_from = static_cast<uint16_t>(heap > 0 ? heap : 0x200);
-  avr.paint_ram(paint_from);
-  avr.on_reset = [&] { avr.paint_ram(paint_from); };
-  avr.watch_gpior0();
-  avr.emulate_pcint_jk();
-  avr.enable_profile(8);
-  avr.capture_uart('0');
 
   TwiBus bus(avr);
   Pcf8574Lcd lcd(opt.lcd_addr);
@@ -194,19 +180,7 @@ int run_motor_board(const Options& opt, Json& report) {
   const bool outdoor = host.config().environment == rover::app::Environment::kOutdoor;
   rover::sensing::GeodeticConverter geo(rover::sensing::GeodeticParams{});
   geo.set_origin(rover::sensing::GeoPoint(host.config().origin_lat_e7, host.config().origin_lon_e7));
-  // The UART link variant is a stored HAL setting applied at boot: switch it and reboot first.
-  std::vector<std::string> board_commands = opt.commands;
-  if (opt.link == "uart") {
-    board_commands.push_back("link uart");
-    board_commands.push_back("reboot");
-  }
-  uint32_t expected_resets = 0;
-  for (const auto& c : board_commands) expected_resets += c == "reboot";
-  if (!board_commands.empty()) {
-    avr.at(avr.us_to_cycles(opt.commands_at_s * 1e6), [&] {
-      for (const auto& c : board_commands) avr.uart_send('0', c + "\n");
-    });
-  }
+  const uint32_t expected_resets = schedule_board_commands(avr, opt);
 
   // ---- plant and world --------------------------------------------------------------------------------
   const rover::app::SensorBoardParams sbp;
@@ -467,17 +441,7 @@ int run_motor_board(const Options& opt, Json& report) {
   };
   avr.at(avr.us_to_cycles(400000.0), tick);
 
-  avr.marker(0).ignore_before = avr.us_to_cycles(opt.warmup_s * 1e6);
-  avr.marker(1).ignore_before = avr.marker(0).ignore_before;
-
-  // Ask the board for its own counters near the end (its console "status" command); the loop
-  // that prints the answer is not part of the timing statistics.
-  const uint64_t query_at = avr.us_to_cycles(std::max(0.2, opt.seconds - 0.25) * 1e6);
-  avr.at(query_at, [&] { avr.uart_send('0', "status\n"); });
-  avr.marker(0).ignore_from = query_at;
-  avr.marker(1).ignore_from = query_at;
-  const uint64_t end = avr.us_to_cycles(opt.seconds * 1e6);
-  const bool ran = avr.run_until(end);
+  const bool ran = run_board(avr, opt, nullptr);
 
   // ---- analysis ------------------------------------------------------------------------------------
   Checks checks;
@@ -536,9 +500,8 @@ int run_motor_board(const Options& opt, Json& report) {
   // A board that drops frames (too slow to keep up) diverges from the host board, which saw them
   // all: in real-time pacing that is reported, not failed here (the timing checks fail instead);
   // the lockstep run is the exact comparison.
-  const Json board_status = parse_status_line(avr.uart_text('0'));
-  Json bs_copy = board_status;
-  const double board_lost = bs_copy["frames_lost"].is_number() ? bs_copy["frames_lost"].number() : 0.0;
+  Json board_status = parse_status_line(avr.uart_text('0'));
+  const double board_lost = board_status["frames_lost"].is_number() ? board_status["frames_lost"].number() : 0.0;
   const bool diverged_by_loss = !lockstep && board_lost > 0;
   if (opt.selftest) {
     // The self-test firmware is no MotorBoard: check its loop-back instead (status pwm/dir = the
@@ -588,12 +551,7 @@ int run_motor_board(const Options& opt, Json& report) {
   if (!opt.selftest) checks.add("drives", moved > 0.2, fmt("plant moved %.2f m to (%.2f, %.2f), yaw %.2f rad; closest obstacle clearance %.2f m",
                                         moved, plant.x, plant.y, plant.yaw, min_clearance));
 
-  report["board"] = "motor_board";
-  report["cpu_state"] = avr.state_name();
-  report["resets"] = avr.resets();
-  report["boot_ms"] = avr.marker(0).first_any_rise ? avr.marker(0).first_any_rise * 1e3 / opt.freq_hz : -1.0;
-  report["timing"] = timing_json(avr, opt);
-  report["stack"] = stack_json(avr, paint_from);
+  report_board(report, avr, opt, "motor_board", paint_from);
   report["transport"] = transport;
   report["pacing"] = lockstep ? "lockstep" : "real_time";
   report["lockstep_timeouts"] = lockstep_timeouts;
@@ -645,11 +603,7 @@ int run_motor_board(const Options& opt, Json& report) {
   dev["lcd"].push(lcd.line(1));
   report["devices"] = dev;
   report["commands"] = command_results;
-  report["console_tail"] = tail(avr.uart_text('0'), 1500);
-  report["board_status"] = board_status;
-  report["checks"] = checks.json();
-  report["checks_failed"] = checks.failed();
-  return checks.failed() ? 1 : 0;
+  return finish_report(report, avr, checks);
 }
 
 }  // namespace harness

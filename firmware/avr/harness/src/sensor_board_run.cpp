@@ -31,12 +31,6 @@ namespace {
 using rover::link::DecodeStatus;
 using rover::link::FrameType;
 
-double wrap(double a) {
-  while (a > M_PI) a -= 2 * M_PI;
-  while (a <= -M_PI) a += 2 * M_PI;
-  return a;
-}
-
 /// The scripted motion and environment, as functions of simulated time [s].
 struct World {
   double still_s, v_left, v_right, yaw0{0.6}, rate;
@@ -154,19 +148,10 @@ const char* status_name(rover::link::SonarStatus s) {
 
 int run_sensor_board(const Options& opt, Json& report) {
   Avr avr;
-  if (!avr.load(opt.elf, opt.freq_hz)) return 2;
-  const PinMap& pins = opt.pins;
-
-  int64_t heap = avr.symbol("__heap_start");
-  if (heap < 0) heap = avr.symbol("__bss_end");
-  const uint16_t paint_from = static_cast<uint16_t>(heap > 0 ? heap : 0x200);
-  avr.paint_ram(paint_from);
-  avr.on_reset = [&] { avr.paint_ram(paint_from); };
-  avr.watch_gpior0();
-  avr.emulate_pcint_jk();
-  avr.enable_profile(8);
+  uint16_t paint_from = 0;
+  if (!start_board(avr, opt, &paint_from)) return 2;
   avr.fix_spi_timing();
-  avr.capture_uart('0');
+  const PinMap& pins = opt.pins;
 
   const rover::app::SensorBoardParams sbp;
   const rover::sensing::CompassParams cp;
@@ -306,32 +291,11 @@ int run_sensor_board(const Options& opt, Json& report) {
   if (opt.sd != "none" && !opt.sd_image.empty()) sd_image_ok = sd.load_image(opt.sd_image);
 
   // ---- serial commands ---------------------------------------------------------------------------------
-  // The UART link variant is a stored HAL setting applied at boot: switch it and reboot first.
-  std::vector<std::string> board_commands = opt.commands;
-  if (opt.link == "uart") {
-    board_commands.push_back("link uart");
-    board_commands.push_back("reboot");
-  }
-  uint32_t expected_resets = 0;
-  for (const auto& c : board_commands) expected_resets += c == "reboot";
-  if (!board_commands.empty()) {
-    avr.at(avr.us_to_cycles(opt.commands_at_s * 1e6), [&] {
-      for (const auto& c : board_commands) avr.uart_send('0', c + "\n");
-    });
-  }
-
-  avr.marker(0).ignore_before = avr.us_to_cycles(opt.warmup_s * 1e6);
-  avr.marker(1).ignore_before = avr.marker(0).ignore_before;
+  const uint32_t expected_resets = schedule_board_commands(avr, opt);
 
   // ---- run ---------------------------------------------------------------------------------------------
-  // Ask the board for its own counters near the end (its console "status" command); the loop
-  // that prints the answer is not part of the timing statistics.
-  const uint64_t query_at = avr.us_to_cycles(std::max(0.2, opt.seconds - 0.25) * 1e6);
-  avr.at(query_at, [&] { avr.uart_send('0', "status\n"); });
-  avr.marker(0).ignore_from = query_at;
-  avr.marker(1).ignore_from = query_at;
-  const uint64_t end = avr.us_to_cycles(opt.seconds * 1e6);
-  const bool ran = avr.run_until(end);
+  uint64_t query_at = 0;
+  const bool ran = run_board(avr, opt, &query_at);
   if (opt.sd != "none" && !opt.sd_out.empty()) sd.save_image(opt.sd_out);
 
   // ---- analysis ----------------------------------------------------------------------------------------
@@ -554,13 +518,7 @@ int run_sensor_board(const Options& opt, Json& report) {
   }
 
   // ---- report ------------------------------------------------------------------------------------------
-  report["board"] = "sensor_board";
-  report["cpu_state"] = avr.state_name();
-  report["resets"] = avr.resets();
-  // Boot: reset to the first entry into loop() (GPIOR0 bit 0).
-  report["boot_ms"] = loop.first_any_rise ? loop.first_any_rise * 1e3 / opt.freq_hz : -1.0;
-  report["timing"] = timing_json(avr, opt);
-  report["stack"] = stack_json(avr, paint_from);
+  report_board(report, avr, opt, "sensor_board", paint_from);
   report["frame_period_ms"] = frame_period_ms;
   report["frame_gap_max_ms"] = rx_max;
   Json fr = Json::object();
@@ -636,11 +594,7 @@ int run_sensor_board(const Options& opt, Json& report) {
   sdj["busy_us"] = opt.sd_busy_us;
   dev["sd"] = sdj;
   report["devices"] = dev;
-  report["console_tail"] = tail(avr.uart_text('0'), 1500);
-  report["board_status"] = parse_status_line(avr.uart_text('0'));
-  report["checks"] = checks.json();
-  report["checks_failed"] = checks.failed();
-  return checks.failed() ? 1 : 0;
+  return finish_report(report, avr, checks);
 }
 
 }  // namespace harness

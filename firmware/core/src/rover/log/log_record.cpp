@@ -16,64 +16,65 @@ constexpr ColumnKind kU = ColumnKind::kUnsigned;
 constexpr ColumnKind kI = ColumnKind::kInteger;
 constexpr ColumnKind kR = ColumnKind::kReal;
 
-// The column table, one line per column in CSV order: index constant, CSV name (with SI unit),
-// kind, decimals, min_raw, max_raw. An X-macro because the names become separate flash strings
-// (a table of pointers to string literals would keep the 475 characters in RAM on the AVR).
+// The column table, one line per column in CSV order: CSV name (with SI unit), the LogRecord
+// member it holds, kind, decimals, min_raw, max_raw. An X-macro because the names become separate
+// flash strings (a table of pointers to string literals would keep the 475 characters in RAM on
+// the AVR), and because it also generates the per-column switches of get_cell / set_cell.
 // Ranges are generous physical bounds: they bound the row length, not the robot. Every real
 // column stays below 5.12e6 raw units, where float(raw) / 10^d and back is exact for all d <= 4,
 // so format -> parse -> format reproduces the text (a float cannot hold 1 mm beyond ~8 km).
-#define ROVER_LOG_COLUMNS(X)                                 \
-  X(kTMs, t_ms, kU, 0, 0, 0)                                 \
-  X(kVLeft, v_left_m_s, kR, 3, -99999, 99999)                \
-  X(kVRight, v_right_m_s, kR, 3, -99999, 99999)              \
-  X(kTicksLeft, ticks_left, kI, 0, INT32_MIN, INT32_MAX)     \
-  X(kTicksRight, ticks_right, kI, 0, INT32_MIN, INT32_MAX)   \
-  X(kYawRate, yaw_rate_rad_s, kR, 4, -999999, 999999)        \
-  X(kYaw, yaw_rad, kR, 4, -99999, 99999)                     \
-  X(kCompassYaw, compass_yaw_rad, kR, 4, -99999, 99999)      \
-  X(kCompassValid, compass_valid, kI, 0, 0, 1)               \
-  X(kGyroValid, gyro_valid, kI, 0, 0, 1)                     \
-  X(kSonarLeft, sonar_left_m, kR, 3, 0, 99999)               \
-  X(kSonarMiddle, sonar_middle_m, kR, 3, 0, 99999)           \
-  X(kSonarRight, sonar_right_m, kR, 3, 0, 99999)             \
-  X(kSonarLeftStatus, sonar_left_status, kI, 0, 0, 7)        \
-  X(kSonarMiddleStatus, sonar_middle_status, kI, 0, 0, 7)    \
-  X(kSonarRightStatus, sonar_right_status, kI, 0, 0, 7)      \
-  X(kLineCode, line_code, kI, 0, 0, 7)                       \
-  X(kGpsLat, gps_lat_deg, kI, 7, -900000000, 900000000)      \
-  X(kGpsLon, gps_lon_deg, kI, 7, -1800000000, 1800000000)    \
-  X(kGpsQuality, gps_quality, kI, 0, 0, 255)                 \
-  X(kGpsSatellites, gps_satellites, kI, 0, 0, 255)           \
-  X(kGpsHdop, gps_hdop, kR, 2, 0, 9999)                      \
-  X(kGpsAge, gps_age_ms, kU, 0, 0, 0)                        \
-  X(kEstX, est_x_m, kR, 3, -4999999, 4999999)                \
-  X(kEstY, est_y_m, kR, 3, -4999999, 4999999)                \
-  X(kEstYaw, est_yaw_rad, kR, 4, -99999, 99999)              \
-  X(kCmdV, cmd_v_m_s, kR, 3, -99999, 99999)                  \
-  X(kCmdYawRate, cmd_yaw_rate_rad_s, kR, 4, -999999, 999999) \
-  X(kPwmLeft, pwm_left, kI, 0, 0, 255)                       \
-  X(kPwmRight, pwm_right, kI, 0, 0, 255)                     \
-  X(kDirLeft, dir_left, kI, 0, 0, 3)                         \
-  X(kDirRight, dir_right, kI, 0, 0, 3)                       \
-  X(kMode, mode, kI, 0, 0, 1)                                \
-  X(kObserver, observer, kI, 0, 0, 3)                        \
-  X(kFailsafe, failsafe, kI, 0, 0, 1)                        \
-  X(kGuidanceState, guidance_state, kI, 0, 0, 255)           \
-  X(kTargetX, target_x_m, kR, 3, -4999999, 4999999)          \
-  X(kTargetY, target_y_m, kR, 3, -4999999, 4999999)          \
-  X(kLinkLost, link_lost, kU, 0, 0, 0)                       \
-  X(kLinkRejected, link_rejected, kU, 0, 0, 0)
+#define ROVER_LOG_COLUMNS(X)                                        \
+  X(t_ms, t_ms, kU, 0, 0, 0)                                        \
+  X(v_left_m_s, v_left_m_s, kR, 3, -99999, 99999)                   \
+  X(v_right_m_s, v_right_m_s, kR, 3, -99999, 99999)                 \
+  X(ticks_left, ticks_left, kI, 0, INT32_MIN, INT32_MAX)            \
+  X(ticks_right, ticks_right, kI, 0, INT32_MIN, INT32_MAX)          \
+  X(yaw_rate_rad_s, yaw_rate_rad_s, kR, 4, -999999, 999999)         \
+  X(yaw_rad, yaw_rad, kR, 4, -99999, 99999)                         \
+  X(compass_yaw_rad, compass_yaw_rad, kR, 4, -99999, 99999)         \
+  X(compass_valid, compass_valid, kI, 0, 0, 1)                      \
+  X(gyro_valid, gyro_valid, kI, 0, 0, 1)                            \
+  X(sonar_left_m, sonar_left_m, kR, 3, 0, 99999)                    \
+  X(sonar_middle_m, sonar_middle_m, kR, 3, 0, 99999)                \
+  X(sonar_right_m, sonar_right_m, kR, 3, 0, 99999)                  \
+  X(sonar_left_status, sonar_left_status, kI, 0, 0, 7)              \
+  X(sonar_middle_status, sonar_middle_status, kI, 0, 0, 7)          \
+  X(sonar_right_status, sonar_right_status, kI, 0, 0, 7)            \
+  X(line_code, line_code, kI, 0, 0, 7)                              \
+  X(gps_lat_deg, gps_lat_e7, kI, 7, -900000000, 900000000)          \
+  X(gps_lon_deg, gps_lon_e7, kI, 7, -1800000000, 1800000000)        \
+  X(gps_quality, gps_quality, kI, 0, 0, 255)                        \
+  X(gps_satellites, gps_satellites, kI, 0, 0, 255)                  \
+  X(gps_hdop, gps_hdop, kR, 2, 0, 9999)                             \
+  X(gps_age_ms, gps_age_ms, kU, 0, 0, 0)                            \
+  X(est_x_m, est_x_m, kR, 3, -4999999, 4999999)                     \
+  X(est_y_m, est_y_m, kR, 3, -4999999, 4999999)                     \
+  X(est_yaw_rad, est_yaw_rad, kR, 4, -99999, 99999)                 \
+  X(cmd_v_m_s, cmd_v_m_s, kR, 3, -99999, 99999)                     \
+  X(cmd_yaw_rate_rad_s, cmd_yaw_rate_rad_s, kR, 4, -999999, 999999) \
+  X(pwm_left, pwm_left, kI, 0, 0, 255)                              \
+  X(pwm_right, pwm_right, kI, 0, 0, 255)                            \
+  X(dir_left, dir_left, kI, 0, 0, 3)                                \
+  X(dir_right, dir_right, kI, 0, 0, 3)                              \
+  X(mode, mode, kI, 0, 0, 1)                                        \
+  X(observer, observer, kI, 0, 0, 3)                                \
+  X(failsafe, failsafe, kI, 0, 0, 1)                                \
+  X(guidance_state, guidance_state, kI, 0, 0, 255)                  \
+  X(target_x_m, target_x_m, kR, 3, -4999999, 4999999)               \
+  X(target_y_m, target_y_m, kR, 3, -4999999, 4999999)               \
+  X(link_lost, link_lost, kU, 0, 0, 0)                              \
+  X(link_rejected, link_rejected, kU, 0, 0, 0)
 
-// Column indexes, in table order.
+// Column indexes, in table order: kCol_<CSV name>.
 enum Col : uint8_t {
-#define ROVER_LOG_COLUMN_INDEX(index, name, kind, decimals, min_raw, max_raw) index,
+#define ROVER_LOG_COLUMN_INDEX(name, member, kind, decimals, min_raw, max_raw) kCol_##name,
   ROVER_LOG_COLUMNS(ROVER_LOG_COLUMN_INDEX)
 #undef ROVER_LOG_COLUMN_INDEX
   kColEnd
 };
 static_assert(kColEnd == kColumnCount, "kColumnCount matches the column table");
 
-#define ROVER_LOG_COLUMN_NAME(index, name, kind, decimals, min_raw, max_raw) \
+#define ROVER_LOG_COLUMN_NAME(name, member, kind, decimals, min_raw, max_raw) \
   constexpr char kName_##name[] ROVER_PROGMEM = #name;
 ROVER_LOG_COLUMNS(ROVER_LOG_COLUMN_NAME)
 #undef ROVER_LOG_COLUMN_NAME
@@ -81,12 +82,11 @@ ROVER_LOG_COLUMNS(ROVER_LOG_COLUMN_NAME)
 // In flash on the AVR, names included: read a row with util::flash_read, a name with the flash
 // string helpers (the constexpr size checks below read it at compile time, which is fine).
 constexpr ColumnSpec kColumns[kColumnCount] ROVER_PROGMEM = {
-#define ROVER_LOG_COLUMN_SPEC(index, name, kind, decimals, min_raw, max_raw) \
+#define ROVER_LOG_COLUMN_SPEC(name, member, kind, decimals, min_raw, max_raw) \
   {kName_##name, kind, decimals, min_raw, max_raw},
     ROVER_LOG_COLUMNS(ROVER_LOG_COLUMN_SPEC)
 #undef ROVER_LOG_COLUMN_SPEC
 };
-#undef ROVER_LOG_COLUMNS
 
 constexpr float kPow10f[5] ROVER_PROGMEM = {1.0f, 10.0f, 100.0f, 1000.0f, 10000.0f};
 
@@ -138,101 +138,42 @@ struct Cell {
   float f{0.0f};
 };
 
+// The Cell member of each kind.
+#define ROVER_LOG_CELL_kU u
+#define ROVER_LOG_CELL_kI i
+#define ROVER_LOG_CELL_kR f
+
 Cell get_cell(const LogRecord& r, uint8_t col) {
   Cell c;
   switch (col) {
-    case kTMs: c.u = r.t_ms; break;
-    case kVLeft: c.f = r.v_left_m_s; break;
-    case kVRight: c.f = r.v_right_m_s; break;
-    case kTicksLeft: c.i = r.ticks_left; break;
-    case kTicksRight: c.i = r.ticks_right; break;
-    case kYawRate: c.f = r.yaw_rate_rad_s; break;
-    case kYaw: c.f = r.yaw_rad; break;
-    case kCompassYaw: c.f = r.compass_yaw_rad; break;
-    case kCompassValid: c.i = r.compass_valid ? 1 : 0; break;
-    case kGyroValid: c.i = r.gyro_valid ? 1 : 0; break;
-    case kSonarLeft: c.f = r.sonar_left_m; break;
-    case kSonarMiddle: c.f = r.sonar_middle_m; break;
-    case kSonarRight: c.f = r.sonar_right_m; break;
-    case kSonarLeftStatus: c.i = r.sonar_left_status; break;
-    case kSonarMiddleStatus: c.i = r.sonar_middle_status; break;
-    case kSonarRightStatus: c.i = r.sonar_right_status; break;
-    case kLineCode: c.i = r.line_code; break;
-    case kGpsLat: c.i = r.gps_lat_e7; break;
-    case kGpsLon: c.i = r.gps_lon_e7; break;
-    case kGpsQuality: c.i = r.gps_quality; break;
-    case kGpsSatellites: c.i = r.gps_satellites; break;
-    case kGpsHdop: c.f = r.gps_hdop; break;
-    case kGpsAge: c.u = r.gps_age_ms; break;
-    case kEstX: c.f = r.est_x_m; break;
-    case kEstY: c.f = r.est_y_m; break;
-    case kEstYaw: c.f = r.est_yaw_rad; break;
-    case kCmdV: c.f = r.cmd_v_m_s; break;
-    case kCmdYawRate: c.f = r.cmd_yaw_rate_rad_s; break;
-    case kPwmLeft: c.i = r.pwm_left; break;
-    case kPwmRight: c.i = r.pwm_right; break;
-    case kDirLeft: c.i = r.dir_left; break;
-    case kDirRight: c.i = r.dir_right; break;
-    case kMode: c.i = r.mode; break;
-    case kObserver: c.i = r.observer; break;
-    case kFailsafe: c.i = r.failsafe ? 1 : 0; break;
-    case kGuidanceState: c.i = r.guidance_state; break;
-    case kTargetX: c.f = r.target_x_m; break;
-    case kTargetY: c.f = r.target_y_m; break;
-    case kLinkLost: c.u = r.link_lost; break;
-    case kLinkRejected: c.u = r.link_rejected; break;
+#define ROVER_LOG_GET_CELL(name, member, kind, decimals, min_raw, max_raw) \
+  case kCol_##name:                                                        \
+    c.ROVER_LOG_CELL_##kind = r.member;                                    \
+    break;
+    ROVER_LOG_COLUMNS(ROVER_LOG_GET_CELL)
+#undef ROVER_LOG_GET_CELL
     default: break;
   }
   return c;
 }
 
-// Integer columns were range-checked against the table, so the narrowing casts are exact.
+// Integer columns were range-checked against the table, so the narrowing casts are exact (and a
+// bool member takes value != 0).
 void set_cell(LogRecord* r, uint8_t col, const Cell& c) {
-  const uint8_t b = static_cast<uint8_t>(c.i);
   switch (col) {
-    case kTMs: r->t_ms = c.u; break;
-    case kVLeft: r->v_left_m_s = c.f; break;
-    case kVRight: r->v_right_m_s = c.f; break;
-    case kTicksLeft: r->ticks_left = c.i; break;
-    case kTicksRight: r->ticks_right = c.i; break;
-    case kYawRate: r->yaw_rate_rad_s = c.f; break;
-    case kYaw: r->yaw_rad = c.f; break;
-    case kCompassYaw: r->compass_yaw_rad = c.f; break;
-    case kCompassValid: r->compass_valid = c.i != 0; break;
-    case kGyroValid: r->gyro_valid = c.i != 0; break;
-    case kSonarLeft: r->sonar_left_m = c.f; break;
-    case kSonarMiddle: r->sonar_middle_m = c.f; break;
-    case kSonarRight: r->sonar_right_m = c.f; break;
-    case kSonarLeftStatus: r->sonar_left_status = b; break;
-    case kSonarMiddleStatus: r->sonar_middle_status = b; break;
-    case kSonarRightStatus: r->sonar_right_status = b; break;
-    case kLineCode: r->line_code = b; break;
-    case kGpsLat: r->gps_lat_e7 = c.i; break;
-    case kGpsLon: r->gps_lon_e7 = c.i; break;
-    case kGpsQuality: r->gps_quality = b; break;
-    case kGpsSatellites: r->gps_satellites = b; break;
-    case kGpsHdop: r->gps_hdop = c.f; break;
-    case kGpsAge: r->gps_age_ms = c.u; break;
-    case kEstX: r->est_x_m = c.f; break;
-    case kEstY: r->est_y_m = c.f; break;
-    case kEstYaw: r->est_yaw_rad = c.f; break;
-    case kCmdV: r->cmd_v_m_s = c.f; break;
-    case kCmdYawRate: r->cmd_yaw_rate_rad_s = c.f; break;
-    case kPwmLeft: r->pwm_left = b; break;
-    case kPwmRight: r->pwm_right = b; break;
-    case kDirLeft: r->dir_left = b; break;
-    case kDirRight: r->dir_right = b; break;
-    case kMode: r->mode = b; break;
-    case kObserver: r->observer = b; break;
-    case kFailsafe: r->failsafe = c.i != 0; break;
-    case kGuidanceState: r->guidance_state = b; break;
-    case kTargetX: r->target_x_m = c.f; break;
-    case kTargetY: r->target_y_m = c.f; break;
-    case kLinkLost: r->link_lost = c.u; break;
-    case kLinkRejected: r->link_rejected = c.u; break;
+#define ROVER_LOG_SET_CELL(name, member, kind, decimals, min_raw, max_raw) \
+  case kCol_##name:                                                        \
+    r->member = static_cast<decltype(r->member)>(c.ROVER_LOG_CELL_##kind); \
+    break;
+    ROVER_LOG_COLUMNS(ROVER_LOG_SET_CELL)
+#undef ROVER_LOG_SET_CELL
     default: break;
   }
 }
+#undef ROVER_LOG_CELL_kU
+#undef ROVER_LOG_CELL_kI
+#undef ROVER_LOG_CELL_kR
+#undef ROVER_LOG_COLUMNS
 
 // Reads from the (flash) table only the fields the column's kind needs: format_row runs every
 // log period on the sensor board, and a whole-row copy per column costs ~0.2 ms there.

@@ -464,70 +464,49 @@ bool NmeaParser::parse_position(uint8_t first, GeoPoint* out, bool* has) const {
   return true;
 }
 
+template <class Data>
+bool NmeaParser::parse_into(bool (NmeaParser::*parse)(Data*) const, Data* stored) {
+  Data d = util::flash_default<Data>();
+  if (!(this->*parse)(&d)) return false;
+  *stored = d;
+  return true;
+}
+
 NmeaSentence NmeaParser::parse_fields() {
   if (_field_count < static_cast<uint16_t>(min_fields(_type)) + 1u) return NmeaSentence::kNone;
   switch (_type) {
-    case NmeaSentence::kGga: {
-      GgaData d = util::flash_default<GgaData>();
-      if (!parse_gga(&d)) return NmeaSentence::kNone;
-      _gga = d;
-      apply_position(_type, d.time, d.has_position, d.position, d.quality > 0);
-      _fix.quality = d.quality;
-      _fix.satellites = d.satellites;
-      _fix.hdop = d.hdop;
-      _fix.altitude_m = d.altitude_m;
+    case NmeaSentence::kGga:
+      if (!parse_into(&NmeaParser::parse_gga, &_gga)) return NmeaSentence::kNone;
+      apply_fix(_gga);
       break;
-    }
-    case NmeaSentence::kRmc: {
-      RmcData d = util::flash_default<RmcData>();
-      if (!parse_rmc(&d)) return NmeaSentence::kNone;
-      _rmc = d;
-      apply_position(_type, d.time, d.has_position, d.position, d.status_valid);
-      if (d.date.valid) _fix.date = d.date;
-      _fix.speed_m_s = d.speed_m_s;
-      _fix.course_deg = d.course_deg;
+    case NmeaSentence::kRmc:
+      if (!parse_into(&NmeaParser::parse_rmc, &_rmc)) return NmeaSentence::kNone;
+      apply_position(_type, _rmc.time, _rmc.has_position, _rmc.position, _rmc.status_valid);
+      if (_rmc.date.valid) _fix.date = _rmc.date;
+      _fix.speed_m_s = _rmc.speed_m_s;
+      _fix.course_deg = _rmc.course_deg;
       break;
-    }
-    case NmeaSentence::kVtg: {
-      VtgData d = util::flash_default<VtgData>();
-      if (!parse_vtg(&d)) return NmeaSentence::kNone;
-      _vtg = d;
-      _fix.speed_m_s = d.speed_m_s;
-      _fix.course_deg = d.course_deg;
+    case NmeaSentence::kVtg:
+      if (!parse_into(&NmeaParser::parse_vtg, &_vtg)) return NmeaSentence::kNone;
+      _fix.speed_m_s = _vtg.speed_m_s;
+      _fix.course_deg = _vtg.course_deg;
       break;
-    }
-    case NmeaSentence::kGsa: {
-      GsaData d = util::flash_default<GsaData>();
-      if (!parse_gsa(&d)) return NmeaSentence::kNone;
-      _gsa = d;
+    case NmeaSentence::kGsa:
+      if (!parse_into(&NmeaParser::parse_gsa, &_gsa)) return NmeaSentence::kNone;
       break;
-    }
-    case NmeaSentence::kGll: {
-      GllData d = util::flash_default<GllData>();
-      if (!parse_gll(&d)) return NmeaSentence::kNone;
-      _gll = d;
-      apply_position(_type, d.time, d.has_position, d.position, d.status_valid);
+    case NmeaSentence::kGll:
+      if (!parse_into(&NmeaParser::parse_gll, &_gll)) return NmeaSentence::kNone;
+      apply_position(_type, _gll.time, _gll.has_position, _gll.position, _gll.status_valid);
       break;
-    }
-    case NmeaSentence::kGns: {
-      GnsData d = util::flash_default<GnsData>();
-      if (!parse_gns(&d)) return NmeaSentence::kNone;
-      _gns = d;
-      apply_position(_type, d.time, d.has_position, d.position, d.quality > 0);
-      _fix.quality = d.quality;
-      _fix.satellites = d.satellites;
-      _fix.hdop = d.hdop;
-      _fix.altitude_m = d.altitude_m;
+    case NmeaSentence::kGns:
+      if (!parse_into(&NmeaParser::parse_gns, &_gns)) return NmeaSentence::kNone;
+      apply_fix(_gns);
       break;
-    }
-    case NmeaSentence::kZda: {
-      ZdaData d = util::flash_default<ZdaData>();
-      if (!parse_zda(&d)) return NmeaSentence::kNone;
-      _zda = d;
-      if (d.time.valid) _fix.time = d.time;
-      if (d.date.valid) _fix.date = d.date;
+    case NmeaSentence::kZda:
+      if (!parse_into(&NmeaParser::parse_zda, &_zda)) return NmeaSentence::kNone;
+      if (_zda.time.valid) _fix.time = _zda.time;
+      if (_zda.date.valid) _fix.date = _zda.date;
       break;
-    }
     case NmeaSentence::kNone:
       return NmeaSentence::kNone;
   }
@@ -546,80 +525,95 @@ void NmeaParser::apply_position(NmeaSentence s, const NmeaTime& time, bool has_p
   }
 }
 
+template <class FixData>
+void NmeaParser::apply_fix(const FixData& d) {
+  apply_position(_type, d.time, d.has_position, d.position, d.quality > 0);
+  _fix.quality = d.quality;
+  _fix.satellites = d.satellites;
+  _fix.hdop = d.hdop;
+  _fix.altitude_m = d.altitude_m;
+}
+
+bool NmeaParser::decimal_field(uint8_t i, float* out) const {
+  uint8_t n;
+  const char* f = field(i, &n);
+  return parse_opt_decimal(f, n, out);
+}
+
+bool NmeaParser::u8_field(uint8_t i, uint8_t max, uint8_t* out) const {
+  uint8_t n;
+  const char* f = field(i, &n);
+  return parse_opt_u8(f, n, max, out);
+}
+
+bool NmeaParser::time_field(uint8_t i, NmeaTime* out) const {
+  uint8_t n;
+  const char* f = field(i, &n);
+  return parse_time(f, n, out);
+}
+
+bool NmeaParser::status_field(uint8_t i, bool* active) const {
+  uint8_t n;
+  const char* f = field(i, &n);
+  *active = field_is(f, n, 'A');
+  return *active || n == 0 || field_is(f, n, 'V');
+}
+
+bool NmeaParser::mode_field(uint8_t i, char* out) const {
+  uint8_t n;
+  const char* f = field(i, &n);
+  return parse_opt_char(f, n, out) && (*out == '\0' || valid_mode_char(*out));
+}
+
+// A sentence that fails is dropped whole (parse_fields), so the fields may be read in any order.
+template <class FixData>
+bool NmeaParser::parse_fix_fields(FixData* out) const {
+  out->talker = _talker;
+  return time_field(1, &out->time) && parse_position(2, &out->position, &out->has_position) &&
+         u8_field(7, 255, &out->satellites) && decimal_field(8, &out->hdop) && decimal_field(9, &out->altitude_m);
+}
+
 bool NmeaParser::parse_gga(GgaData* out) const {
   // 1 time, 2-5 lat N lon E, 6 quality, 7 satellites, 8 HDOP, 9 altitude, 10 M, 11 geoid, 12 M, 13 age, 14 station
-  uint8_t n;
-  const char* f;
-  out->talker = _talker;
-  f = field(1, &n);
-  if (!parse_time(f, n, &out->time)) return false;
-  if (!parse_position(2, &out->position, &out->has_position)) return false;
-  f = field(6, &n);
-  if (!parse_opt_u8(f, n, 9, &out->quality)) return false;
-  f = field(7, &n);
-  if (!parse_opt_u8(f, n, 255, &out->satellites)) return false;
-  f = field(8, &n);
-  if (!parse_opt_decimal(f, n, &out->hdop)) return false;
-  f = field(9, &n);
-  if (!parse_opt_decimal(f, n, &out->altitude_m)) return false;
-  f = field(11, &n);
-  if (!parse_opt_decimal(f, n, &out->geoid_separation_m)) return false;
-  return true;
+  return parse_fix_fields(out) && u8_field(6, 9, &out->quality) && decimal_field(11, &out->geoid_separation_m);
 }
 
 bool NmeaParser::parse_rmc(RmcData* out) const {
   // 1 time, 2 status, 3-6 lat N lon E, 7 speed kn, 8 course, 9 date, 10 variation, 11 E/W, 12 mode
-  uint8_t n;
-  const char* f;
   out->talker = _talker;
-  f = field(1, &n);
-  if (!parse_time(f, n, &out->time)) return false;
-  f = field(2, &n);
-  const bool active = field_is(f, n, 'A');
-  if (!active && n != 0 && !field_is(f, n, 'V')) return false;
+  if (!time_field(1, &out->time)) return false;
+  bool active = false;
+  if (!status_field(2, &active)) return false;
   if (!parse_position(3, &out->position, &out->has_position)) return false;
   float knots = NAN;
-  f = field(7, &n);
-  if (!parse_opt_decimal(f, n, &knots)) return false;
+  if (!decimal_field(7, &knots)) return false;
   out->speed_m_s = knots * kKnotToMS;
-  f = field(8, &n);
-  if (!parse_opt_decimal(f, n, &out->course_deg)) return false;
-  f = field(9, &n);
+  if (!decimal_field(8, &out->course_deg)) return false;
+  uint8_t n;
+  const char* f = field(9, &n);
   if (!parse_date_ddmmyy(f, n, &out->date)) return false;
-  f = field(10, &n);
-  if (!parse_opt_decimal(f, n, &out->magnetic_variation_deg)) return false;
+  if (!decimal_field(10, &out->magnetic_variation_deg)) return false;
   f = field(11, &n);
   if (field_is(f, n, 'W')) {
     out->magnetic_variation_deg = -out->magnetic_variation_deg;
   } else if (n != 0 && !field_is(f, n, 'E')) {
     return false;
   }
-  f = field(12, &n);
-  if (!parse_opt_char(f, n, &out->mode)) return false;
-  if (out->mode != '\0' && !valid_mode_char(out->mode)) return false;
+  if (!mode_field(12, &out->mode)) return false;
   out->status_valid = active && out->mode != 'N';
   return true;
 }
 
 bool NmeaParser::parse_vtg(VtgData* out) const {
   // 1 course true, 2 T, 3 course magnetic, 4 M, 5 speed kn, 6 N, 7 speed km/h, 8 K, 9 mode
-  uint8_t n;
-  const char* f;
   out->talker = _talker;
-  f = field(1, &n);
-  if (!parse_opt_decimal(f, n, &out->course_deg)) return false;
-  f = field(3, &n);
-  if (!parse_opt_decimal(f, n, &out->course_magnetic_deg)) return false;
+  if (!decimal_field(1, &out->course_deg)) return false;
+  if (!decimal_field(3, &out->course_magnetic_deg)) return false;
   float knots = NAN, kmh = NAN;
-  f = field(5, &n);
-  if (!parse_opt_decimal(f, n, &knots)) return false;
-  f = field(7, &n);
-  if (!parse_opt_decimal(f, n, &kmh)) return false;
+  if (!decimal_field(5, &knots)) return false;
+  if (!decimal_field(7, &kmh)) return false;
   out->speed_m_s = util::is_finite(knots) ? knots * kKnotToMS : kmh * kKmhToMS;
-  f = field(9, &n);
-  if (!parse_opt_char(f, n, &out->mode)) return false;
-  if (out->mode != '\0' && !valid_mode_char(out->mode)) return false;
-  return true;
+  return mode_field(9, &out->mode);
 }
 
 bool NmeaParser::parse_gsa(GsaData* out) const {
@@ -630,8 +624,7 @@ bool NmeaParser::parse_gsa(GsaData* out) const {
   f = field(1, &n);
   if (!parse_opt_char(f, n, &out->selection)) return false;
   if (out->selection != '\0' && out->selection != 'A' && out->selection != 'M') return false;
-  f = field(2, &n);
-  if (!parse_opt_u8(f, n, 3, &out->fix_type)) return false;
+  if (!u8_field(2, 3, &out->fix_type)) return false;
   out->satellites_used = 0;
   for (uint8_t i = 3; i <= 14; ++i) {
     f = field(i, &n);
@@ -640,31 +633,20 @@ bool NmeaParser::parse_gsa(GsaData* out) const {
     if (!parse_uint(f, n, 999u, &id)) return false;
     ++out->satellites_used;
   }
-  f = field(15, &n);
-  if (!parse_opt_decimal(f, n, &out->pdop)) return false;
-  f = field(16, &n);
-  if (!parse_opt_decimal(f, n, &out->hdop)) return false;
-  f = field(17, &n);
-  if (!parse_opt_decimal(f, n, &out->vdop)) return false;
-  f = field(18, &n);
-  if (!parse_opt_u8(f, n, 15, &out->system_id)) return false;
-  return true;
+  if (!decimal_field(15, &out->pdop)) return false;
+  if (!decimal_field(16, &out->hdop)) return false;
+  if (!decimal_field(17, &out->vdop)) return false;
+  return u8_field(18, 15, &out->system_id);
 }
 
 bool NmeaParser::parse_gll(GllData* out) const {
   // 1-4 lat N lon E, 5 time, 6 status, 7 mode
-  uint8_t n;
-  const char* f;
   out->talker = _talker;
   if (!parse_position(1, &out->position, &out->has_position)) return false;
-  f = field(5, &n);
-  if (!parse_time(f, n, &out->time)) return false;
-  f = field(6, &n);
-  const bool active = field_is(f, n, 'A');
-  if (!active && n != 0 && !field_is(f, n, 'V')) return false;
-  f = field(7, &n);
-  if (!parse_opt_char(f, n, &out->mode)) return false;
-  if (out->mode != '\0' && !valid_mode_char(out->mode)) return false;
+  if (!time_field(5, &out->time)) return false;
+  bool active = false;
+  if (!status_field(6, &active)) return false;
+  if (!mode_field(7, &out->mode)) return false;
   out->status_valid = active && out->mode != 'N';
   return true;
 }
@@ -672,36 +654,21 @@ bool NmeaParser::parse_gll(GllData* out) const {
 bool NmeaParser::parse_gns(GnsData* out) const {
   // 1 time, 2-5 lat N lon E, 6 mode letters (one per constellation), 7 satellites, 8 HDOP,
   // 9 orthometric height, 10 geoid separation, 11 age, 12 station, 13 navigational status
+  if (!parse_fix_fields(out)) return false;
   uint8_t n;
-  const char* f;
-  out->talker = _talker;
-  f = field(1, &n);
-  if (!parse_time(f, n, &out->time)) return false;
-  if (!parse_position(2, &out->position, &out->has_position)) return false;
-  f = field(6, &n);
+  const char* f = field(6, &n);
   out->quality = 0;
   for (uint8_t i = 0; i < n; ++i) {
     if (!valid_mode_char(f[i])) return false;
     if (out->quality == 0) out->quality = mode_quality(f[i]);
   }
-  f = field(7, &n);
-  if (!parse_opt_u8(f, n, 255, &out->satellites)) return false;
-  f = field(8, &n);
-  if (!parse_opt_decimal(f, n, &out->hdop)) return false;
-  f = field(9, &n);
-  if (!parse_opt_decimal(f, n, &out->altitude_m)) return false;
-  f = field(10, &n);
-  if (!parse_opt_decimal(f, n, &out->geoid_separation_m)) return false;
-  return true;
+  return decimal_field(10, &out->geoid_separation_m);
 }
 
 bool NmeaParser::parse_zda(ZdaData* out) const {
   // 1 time, 2 day, 3 month, 4 year, 5 zone hours, 6 zone minutes (local zone ignored: UTC is what we use)
-  uint8_t n;
-  const char* f;
   out->talker = _talker;
-  f = field(1, &n);
-  if (!parse_time(f, n, &out->time)) return false;
+  if (!time_field(1, &out->time)) return false;
   uint8_t nd, nm, ny;
   const char* fd = field(2, &nd);
   const char* fm = field(3, &nm);

@@ -237,6 +237,10 @@ class NmeaParser {
   bool classify_address();
   void split_fields();
   NmeaSentence parse_fields();
+  /// parse(&d) on a fresh d (defaults from flash), copied to *stored only when it succeeds: a
+  /// sentence that fails changes no data.
+  template <class Data>
+  bool parse_into(bool (NmeaParser::*parse)(Data*) const, Data* stored);
 
   bool parse_gga(GgaData* out) const;
   bool parse_rmc(RmcData* out) const;
@@ -248,8 +252,23 @@ class NmeaParser {
 
   /// Field i (0 = address): pointer into the buffer and its length (0 for absent fields).
   const char* field(uint8_t i, uint8_t* len) const;
+  /// Field i by one rule each; false when it is malformed. Optional decimal (empty = NaN), optional
+  /// unsigned <= max (empty = 0), optional hhmmss[.f] time, status 'A' / 'V' / empty (active only
+  /// for 'A'), mode letter (empty = 0).
+  bool decimal_field(uint8_t i, float* out) const;
+  bool u8_field(uint8_t i, uint8_t max, uint8_t* out) const;
+  bool time_field(uint8_t i, NmeaTime* out) const;
+  bool status_field(uint8_t i, bool* active) const;
+  bool mode_field(uint8_t i, char* out) const;
   bool parse_position(uint8_t lat_field, GeoPoint* out, bool* has) const;
+  /// The fields GGA and GNS share (same numbers): talker, 1 time, 2-5 position, 7 satellites,
+  /// 8 HDOP, 9 altitude. FixData is GgaData or GnsData.
+  template <class FixData>
+  bool parse_fix_fields(FixData* out) const;
   void apply_position(NmeaSentence s, const NmeaTime& time, bool has_position, GeoPoint p, bool valid);
+  /// What a GGA or GNS changes in the fix (a fix when quality > 0).
+  template <class FixData>
+  void apply_fix(const FixData& d);
 
   NmeaParserParams _params;
   State _state{State::kIdle};
