@@ -21,6 +21,13 @@
 //   repulsion and the clearance of edges already passed. Inside the field current echoes win: a
 //   remembered cone artefact must not close a passable gap. Points are stored to 1 mm and scanned
 //   in fixed point (the AVR has no FPU); points over 30 m from the robot are ignored.
+//   Cost on the AVR (the motor board's control step must stay under 5 ms): an update works on this
+//   frame's echoes in the body frame and on a summary of the memory made after the previous update
+//   (moved to the new pose; the points found keep their exact positions); remembering this frame's
+//   echoes and summarising again are left for the idle ticks before the next frame
+//   (deferred_step()). While it follows a boundary the field neither steers nor sets the speed, so
+//   its repulsions are evaluated only on the step that leaves it; and the boundary is followed from
+//   the step after the one that starts the escape.
 // kSeed: the seed's laws (side K_LR (p-q)/d^2, middle K_M (p-q)/d^3, no cut-off), its per-sample
 //   "local minimum" rule |f| < v_min -> v_esc, phi - sgn(g) K_g |g|, its Table 5 constants in SI.
 //   Printing errors that make it unusable (attraction sign, arctan(fx/fy): SEED_ERRATA #28-29) are

@@ -22,7 +22,7 @@ constexpr uint8_t kProtocolVersion = 2;
 constexpr uint8_t kI2cAddress = 0x08;
 /// The sensor board's other traffic waits this long after each sensor frame, half the 20 ms frame
 /// period: the status read (I2C) and any GPS frame that completed meanwhile. By then the motor
-/// board's control step for the frame is over, so their interrupts (~0.45 ms for a status read
+/// board's control step for the frame is over, so their interrupts (~0.4 ms for a status read
 /// at 100 kHz, ~0.2 ms for a GPS frame) never lengthen it, and the status read answers the frame
 /// just sent (ack_seq) rather than the one before.
 constexpr uint32_t kStatusReadDelayUs = 10000;
