@@ -148,9 +148,11 @@ void MotorLink::service(uint32_t now_us, app::MotorInputs* in) {
   if (!_started) return;
   if (_transport == LinkTransport::kI2c) {
     if (_p.i2c.pending != nullptr) try_publish();
-    TwiFrame f;
-    while (in->frame_count < app::MotorInputs::kMaxFrames && twi_pop_slave_frame(&f)) {
-      in->add_frame(f.bytes, f.size);  // size may exceed the bytes kept: rejected as kBadLength
+    // Copied once, from the mailbox slot into *in: this runs on every loop pass.
+    const TwiFrame* f;
+    while (in->frame_count < app::MotorInputs::kMaxFrames && (f = twi_slave_frame()) != nullptr) {
+      in->add_frame(f->bytes, f->size);  // size may exceed the bytes kept: rejected as kBadLength
+      twi_drop_slave_frame();
       ++_counters.frames_received;
     }
     _counters.receive_errors = twi_slave_dropped();

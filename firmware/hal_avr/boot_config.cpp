@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "hal_avr/boot_config.h"
 
-#include "hal_avr/progmem.h"
+#include "rover/util/flash.h"
 
 namespace rover {
 namespace hal {
@@ -21,14 +21,12 @@ uint8_t apply_command_lines(const char* text, app::BoardConfig* config) {
   return failed;
 }
 
-constexpr app::BoardConfig kDefaultBoardConfig ROVER_PROGMEM{};
-
 BootStatus boot_config(const uint8_t* eeprom, size_t len, const char* default_commands, app::BoardConfig* out) {
   BootStatus b;
   b.stored = app::decode_config(eeprom, len, out);
   b.bad_default_lines = 0;
   if (b.stored != app::ConfigStatus::kOk) {
-    rover_pgm_copy(out, &kDefaultBoardConfig, sizeof(app::BoardConfig));
+    *out = util::flash_default<app::BoardConfig>();
     b.bad_default_lines = apply_command_lines(default_commands, out);
   }
   return b;

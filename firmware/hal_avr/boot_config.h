@@ -15,9 +15,6 @@ namespace hal {
 /// number of lines that failed (each failed line leaves *config as it was).
 uint8_t apply_command_lines(const char* text, app::BoardConfig* config);
 
-/// BoardConfig{} as an image in flash (the HAL copies it instead of default-constructing).
-extern const app::BoardConfig kDefaultBoardConfig;
-
 /// Where the boot configuration came from.
 struct BootStatus {
   /// Outcome of decoding the EEPROM image (kOk: the stored configuration is used).

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "hal_avr/console_port.h"
+#include "hal_avr/progmem.h"
 #include "hal_avr/rover_config.h"
 #include "hal_avr/system.h"
 
@@ -116,7 +117,7 @@ void console_print_boot(const __FlashStringHelper* board, const BootStatus& boot
   console_port.println(static_ram_bytes());
   console_line();
   console_port.print(F("eeprom config "));
-  console_port.print(app::config_status_name(boot.stored));
+  console_port.print(flash_text(app::config_status_name_flash(boot.stored)));
   console_port.print(F(" hal "));
   console_port.println(hal_stored ? F("ok") : F("defaults"));
   if (boot.bad_default_lines > 0) {
@@ -162,21 +163,21 @@ void console_config_applied(const app::BoardConfig& c, const HalSettings& hal) {
 void console_print_config(const app::BoardConfig& c, const HalSettings& hal) {
   console_line();
   console_port.print(F("config mode "));
-  console_port.print(app::mode_name(c.mode));
+  console_port.print(flash_text(app::mode_name_flash(c.mode)));
   console_port.print(F(" observer "));
-  console_port.print(app::observer_name(c.observer));
+  console_port.print(flash_text(app::observer_name_flash(c.observer)));
   console_port.print(F(" guidance "));
-  console_port.print(app::variant_name(c.guidance));
+  console_port.print(flash_text(app::variant_name_flash(c.guidance)));
   console_port.print(F(" speed "));
-  console_port.print(app::variant_name(c.speed));
+  console_port.print(flash_text(app::variant_name_flash(c.speed)));
   console_port.print(F(" heading "));
-  console_port.print(app::variant_name(c.heading));
+  console_port.print(flash_text(app::variant_name_flash(c.heading)));
   console_port.print(F(" estimator "));
-  console_port.print(app::variant_name(c.estimator));
+  console_port.print(flash_text(app::variant_name_flash(c.estimator)));
   console_port.print(F(" control "));
-  console_port.print(app::variant_name(c.control));
+  console_port.print(flash_text(app::variant_name_flash(c.control)));
   console_port.print(F(" env "));
-  console_port.print(app::environment_name(c.environment));
+  console_port.print(flash_text(app::environment_name_flash(c.environment)));
   if (c.target_kind == app::TargetKind::kGps) {
     console_port.print(F(" target gps "));
     console_print_e7(c.target_lat_e7);
@@ -193,7 +194,7 @@ void console_print_config(const app::BoardConfig& c, const HalSettings& hal) {
   console_port.print(' ');
   console_print_e7(c.origin_lon_e7);
   console_port.print(F(" link "));
-  console_port.println(link_transport_name(hal.link));
+  console_port.println(flash_text(link_transport_name_flash(hal.link)));
 }
 
 bool serial_log_offer(const char* text, uint16_t len) {
@@ -225,10 +226,13 @@ uint32_t serial_log_dropped() { return g_log_dropped; }
 
 // ---- input ----------------------------------------------------------------------------------------
 
-ConsoleEvent Console::service(app::BoardConfig* config, HalSettings* hal) {
+bool Console::poll() {
   bool complete = false;
   while (!complete && console_port.available() > 0) complete = _editor.push(static_cast<char>(console_port.read()));
-  if (!complete) return ConsoleEvent::kNone;
+  return complete;
+}
+
+ConsoleEvent Console::handle(app::BoardConfig* config, HalSettings* hal) {
   if (_editor.overflowed()) {
     console_line();
     console_port.println(F("error line_too_long"));
@@ -267,7 +271,7 @@ ConsoleEvent Console::service(app::BoardConfig* config, HalSettings* hal) {
     hal->link = t;
     save_hal_settings(*hal);
     console_port.print(F("ok link "));
-    console_port.print(link_transport_name(t));
+    console_port.print(flash_text(link_transport_name_flash(t)));
     console_port.println(F(" saved: reboot to apply"));
     return ConsoleEvent::kNone;
   }
@@ -277,7 +281,7 @@ ConsoleEvent Console::service(app::BoardConfig* config, HalSettings* hal) {
   console_line();
   if (r != app::CommandResult::kOk) {
     console_port.print(F("error "));
-    console_port.println(app::command_result_name(r));
+    console_port.println(flash_text(app::command_result_name_flash(r)));
     return ConsoleEvent::kNone;
   }
   *config = c;

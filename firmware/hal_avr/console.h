@@ -71,8 +71,13 @@ enum class ConsoleEvent : uint8_t {
 
 class Console {
  public:
-  /// Handle at most one received command line per call (the rest waits in the UART buffer).
-  ConsoleEvent service(app::BoardConfig* config, HalSettings* hal);
+  /// Take the bytes received (every loop pass; stops at the end of a line, the rest waits in the
+  /// UART buffer): true when a command line is complete, for handle(). Needs no configuration, so
+  /// that a pass without a command line copies none.
+  bool poll();
+  /// Carry out the line poll() completed; *config is the board's configuration, changed in place
+  /// for kConfigChanged.
+  ConsoleEvent handle(app::BoardConfig* config, HalSettings* hal);
 
  private:
   LineEditor _editor;

@@ -2,31 +2,33 @@
 #include "hal_avr/hal_settings.h"
 
 #include "rover/util/crc8.h"
+#include "rover/util/flash.h"
 
 namespace rover {
 namespace hal {
 
 namespace {
 char lower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
-bool equals(const char* word, size_t len, const char* name) {
+// The len characters of word equal the flash string name, case-insensitively.
+bool equals(const char* word, size_t len, const char* name_flash) {
   size_t i = 0;
-  for (; i < len && name[i] != '\0'; ++i) {
-    if (lower(word[i]) != name[i]) return false;
+  for (; i < len && util::flash_char(name_flash + i) != '\0'; ++i) {
+    if (lower(word[i]) != util::flash_char(name_flash + i)) return false;
   }
-  return i == len && name[i] == '\0';
+  return i == len && util::flash_char(name_flash + i) == '\0';
 }
 }  // namespace
 
-const char* link_transport_name(LinkTransport t) { return t == LinkTransport::kUart ? "uart" : "i2c"; }
+#define ROVER_LINK_TRANSPORT_NAMES(X) X(LinkTransport::kI2c, "i2c") X(LinkTransport::kUart, "uart")
+ROVER_NAME_FUNCTIONS(link_transport_name, LinkTransport, ROVER_LINK_TRANSPORT_NAMES, "i2c")
 
 bool parse_link_transport(const char* word, size_t len, LinkTransport* out) {
-  if (equals(word, len, "i2c")) {
-    *out = LinkTransport::kI2c;
-    return true;
-  }
-  if (equals(word, len, "uart")) {
-    *out = LinkTransport::kUart;
-    return true;
+  for (uint8_t v = 0; v <= static_cast<uint8_t>(LinkTransport::kUart); ++v) {
+    const LinkTransport t = static_cast<LinkTransport>(v);
+    if (equals(word, len, link_transport_name_flash(t))) {
+      *out = t;
+      return true;
+    }
   }
   return false;
 }

@@ -14,9 +14,10 @@ namespace hal {
 /// Board link transport.
 enum class LinkTransport : uint8_t { kI2c = ROVER_LINK_I2C, kUart = ROVER_LINK_UART };
 
-/// "i2c" / "uart".
+/// "i2c" / "uart" ("i2c" for a value outside the enum); the firmware prints the flash twin.
 const char* link_transport_name(LinkTransport t);
-/// Parse "i2c" / "uart" (case-insensitive) of len characters; false on anything else.
+const char* link_transport_name_flash(LinkTransport t);
+/// Parse a link_transport_name() (case-insensitive) of len characters; false on anything else.
 bool parse_link_transport(const char* word, size_t len, LinkTransport* out);
 
 struct HalSettings {

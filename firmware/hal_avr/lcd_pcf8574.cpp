@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "hal_avr/lcd_pcf8574.h"
 
-#include "hal_avr/progmem.h"
 #include "hal_avr/twi.h"
+#include "rover/util/flash.h"
 
 namespace rover {
 namespace hal {
@@ -137,7 +137,7 @@ void LcdPcf8574::on_done(uint32_t now_us) {
       return;
     case State::kInit:
       if (!ok) break;
-      _wait_until_us = now_us + rover_pgm_word(&kInitWaitUs[_step]);
+      _wait_until_us = now_us + util::flash_u16(&kInitWaitUs[_step]);
       if (++_step >= kInitSteps) {
         _state = State::kRunning;
         for (uint8_t r = 0; r < kLcdRows; ++r) {
@@ -171,7 +171,7 @@ void LcdPcf8574::on_done(uint32_t now_us) {
 void LcdPcf8574::on_idle(uint32_t now_us) {
   switch (_state) {
     case State::kProbe:
-      if (_params.address == 0) _address = rover_pgm_byte(&kProbeAddresses[_probe_index]);
+      if (_params.address == 0) _address = util::flash_byte(&kProbeAddresses[_probe_index]);
       _tx[0] = 0x00;  // all pins low, backlight off: harmless to any PCF8574
       start(1);
       return;
@@ -180,7 +180,7 @@ void LcdPcf8574::on_idle(uint32_t now_us) {
       return;
     case State::kInit: {
       if (!reached(now_us, _wait_until_us)) return;
-      const uint8_t v = rover_pgm_byte(&kInitValue[_step]);
+      const uint8_t v = util::flash_byte(&kInitValue[_step]);
       if ((v & 0x80u) != 0) {
         lcd_encode_nibble(static_cast<uint8_t>(v & 0x0Fu), false, _params.backlight, _tx);
         start(3);

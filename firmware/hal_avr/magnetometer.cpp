@@ -2,6 +2,7 @@
 #include "hal_avr/magnetometer.h"
 
 #include "hal_avr/twi.h"
+#include "rover/util/flash.h"
 
 namespace rover {
 namespace hal {
@@ -34,17 +35,9 @@ int16_t le16(const uint8_t* b) { return static_cast<int16_t>(static_cast<uint16_
 
 }  // namespace
 
-const char* mag_chip_name(MagChip chip) {
-  switch (chip) {
-    case MagChip::kNone:
-      return "none";
-    case MagChip::kHmc5883l:
-      return "hmc5883l";
-    case MagChip::kQmc5883l:
-      return "qmc5883l";
-  }
-  return "?";
-}
+#define ROVER_MAG_CHIP_NAMES(X) \
+  X(MagChip::kNone, "none") X(MagChip::kHmc5883l, "hmc5883l") X(MagChip::kQmc5883l, "qmc5883l")
+ROVER_NAME_FUNCTIONS(mag_chip_name, MagChip, ROVER_MAG_CHIP_NAMES, "?")
 
 float mag_lsb_per_ut(MagChip chip) {
   // 1 G = 100 uT.

@@ -18,8 +18,9 @@ namespace hal {
 /// Detected chip.
 enum class MagChip : uint8_t { kNone = 0, kHmc5883l = 1, kQmc5883l = 2 };
 
-/// Short name ("none", "hmc5883l", "qmc5883l").
+/// Short name ("none", "hmc5883l", "qmc5883l"); the firmware prints the flash twin.
 const char* mag_chip_name(MagChip chip);
+const char* mag_chip_name_flash(MagChip chip);
 /// Gain of the chip as configured here [LSB/uT] (sensing::CompassParams::lsb_per_ut).
 float mag_lsb_per_ut(MagChip chip);
 

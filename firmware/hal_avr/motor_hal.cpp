@@ -33,8 +33,6 @@ void print_event(const __FlashStringHelper* name) {
 }
 }  // namespace
 
-constexpr app::MotorBoardParams kDefaultParams ROVER_PROGMEM{};
-
 app::MotorBoard* MotorHal::begin() {
   ShieldLayout layout;
   layout.left_mask = config::kShieldLeftMask;
@@ -42,14 +40,14 @@ app::MotorBoard* MotorHal::begin() {
   shield_begin(layout);  // motors coast from here on, whatever the reset was
 
   console_begin();
-  FlashDefault<app::BoardConfig> config(&kDefaultBoardConfig);
+  FlashDefault<app::BoardConfig> config;
   const BootStatus boot = load_boot_config(&config.get());
   bool stored = false;
   _settings = load_hal_settings(&stored);
   console_print_boot(F("motor_board"), boot, stored);
   console_print_config(config.get(), _settings);
 
-  FlashDefault<app::MotorBoardParams> params(&kDefaultParams);
+  FlashDefault<app::MotorBoardParams> params;
   // Built once, here, in static storage (placement new: a function-local static would add an
   // 8-byte guard); it starts in the failsafe (braking) until sensor frames arrive.
   _board = new (&g_board_storage.board) app::MotorBoard(config.get(), params.get());
@@ -59,7 +57,7 @@ app::MotorBoard* MotorHal::begin() {
   _link.publish_status(out.status_frame, out.status_frame_size);
   console_line();
   console_port.print(F("link "));
-  console_port.println(link_transport_name(_settings.link));
+  console_port.println(flash_text(link_transport_name_flash(_settings.link)));
   watchdog_enable(config::kMotorWatchdogMs);
   return _board;
 }
@@ -67,11 +65,13 @@ app::MotorBoard* MotorHal::begin() {
 void MotorHal::read(uint32_t now_us, app::MotorInputs* in) {
   watchdog_feed();
   ++_loops;
+  print_events();
   if (_link.transport() == LinkTransport::kI2c) twi_poll(now_us);  // slave stall watch
   _link.service(now_us, in);
   if (_board == nullptr) return;
+  if (!_console.poll()) return;
   app::BoardConfig c = _board->config();
-  const ConsoleEvent ev = _console.service(&c, &_settings);
+  const ConsoleEvent ev = _console.handle(&c, &_settings);
   if (ev == ConsoleEvent::kConfigChanged) {
     _board->configure(c);  // a new run: failsafe, both sides braking until frames resume
     const app::MotorOutputs& out = _board->outputs();
@@ -84,7 +84,13 @@ void MotorHal::read(uint32_t now_us, app::MotorInputs* in) {
 void MotorHal::write(uint32_t /*now_us*/, const app::MotorOutputs& out) {
   shield_write(out.left, out.right);
   if (out.status_fresh) _link.publish_status(out.status_frame, out.status_frame_size);
-  const app::MotorEvents& e = out.events;
+  _events = &out.events;
+}
+
+void MotorHal::print_events() {
+  if (_events == nullptr) return;
+  const app::MotorEvents& e = *_events;
+  _events = nullptr;
   if (e.failsafe_entered) print_event(F("failsafe_entered"));
   if (e.failsafe_left) print_event(F("failsafe_left"));
   if (e.escape_started) print_event(F("escape_started"));

@@ -22,15 +22,21 @@ class MotorHal {
   app::MotorBoard* begin();
   /// Frames received since the last call into *in (in->clear() after the tick).
   void read(uint32_t now_us, app::MotorInputs* in);
-  /// Drive the motors, publish the status frame, events on the console.
+  /// Drive the motors, publish the status frame; the tick's events go to the console at the start
+  /// of the next read() (the same lines, but not in the pass of a control step: the longest one).
   void write(uint32_t now_us, const app::MotorOutputs& out);
   void print_status() const;
 
  private:
+  void print_events();
+
   app::MotorBoard* _board{nullptr};
   HalSettings _settings{};
   MotorLink _link;
   Console _console;
+  /// The last tick's events, not printed yet: in the board's outputs, which stay valid until its
+  /// next tick() or configure(), and read() prints them before either.
+  const app::MotorEvents* _events{nullptr};
   uint32_t _loops{0};
 };
 

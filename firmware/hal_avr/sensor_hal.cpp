@@ -74,34 +74,18 @@ MagnetometerParams mag_params(int16_t overflow_raw) {
   return p;
 }
 
-void print_chip(MagChip chip) {
-  switch (chip) {
-    case MagChip::kHmc5883l:
-      console_port.print(F("hmc5883l"));
-      return;
-    case MagChip::kQmc5883l:
-      console_port.print(F("qmc5883l"));
-      return;
-    case MagChip::kNone:
-      break;
-  }
-  console_port.print(F("none"));
-}
-
 }  // namespace
-
-constexpr app::SensorBoardParams kDefaultParams ROVER_PROGMEM{};
 
 app::SensorBoard* SensorHal::begin() {
   console_begin();
-  FlashDefault<app::BoardConfig> config(&kDefaultBoardConfig);
+  FlashDefault<app::BoardConfig> config;
   const BootStatus boot = load_boot_config(&config.get());
   bool stored = false;
   _settings = load_hal_settings(&stored);
   console_print_boot(F("sensor_board"), boot, stored);
   console_print_config(config.get(), _settings);
 
-  FlashDefault<app::SensorBoardParams> params(&kDefaultParams);
+  FlashDefault<app::SensorBoardParams> params;
   twi_begin(config::kI2cClockHz);
   _gyro = Mpu6050(gyro_params(params.get().gyro));
   _mag = Magnetometer(mag_params(params.get().compass.overflow_raw));
@@ -119,7 +103,7 @@ app::SensorBoard* SensorHal::begin() {
   if (_mag.chip() != MagChip::kNone) params.get().compass.lsb_per_ut = mag_lsb_per_ut(_mag.chip());
   console_line();
   console_port.print(F("compass "));
-  print_chip(_mag.chip());
+  console_port.print(flash_text(mag_chip_name_flash(_mag.chip())));
   console_port.print(F(" gyro "));
   console_port.println(_gyro.address() != 0 ? F("found") : F("not yet"));
 
@@ -141,7 +125,7 @@ void SensorHal::start_io() {
 
   console_line();
   console_port.print(F("link "));
-  console_port.print(link_transport_name(_settings.link));
+  console_port.print(flash_text(link_transport_name_flash(_settings.link)));
 #if ROVER_ENABLE_SD
   // The new LOGnnnnn.CSV starts with the header line (SdLog::begin writes it).
   const sd::FatStatus st = g_sd.begin();
@@ -194,8 +178,9 @@ void SensorHal::read(uint32_t now_us, app::SensorInputs* in) {
     _last_status_us = now_us;
   }
   if (_board == nullptr) return;
+  if (!_console.poll()) return;
   app::BoardConfig c = _board->config();
-  const ConsoleEvent ev = _console.service(&c, &_settings);
+  const ConsoleEvent ev = _console.handle(&c, &_settings);
   if (ev == ConsoleEvent::kConfigChanged) {
     _board->configure(c);
     console_config_applied(c, _settings);
@@ -269,7 +254,8 @@ void SensorHal::update_lcd(uint32_t now_us, const app::SensorOutputs& out) {
       _lcd.set_text(l1, l2);
     } else {
       strcpy_P(l1, PSTR("NO MOTOR LINK"));
-      strcpy_P(l2, _link.transport() == LinkTransport::kI2c ? PSTR("link i2c") : PSTR("link uart"));
+      strcpy_P(l2, PSTR("link "));
+      strcat_P(l2, link_transport_name_flash(_link.transport()));
       _lcd.set_text(l1, l2);
     }
   }
@@ -287,7 +273,7 @@ void SensorHal::print_status() const {
   console_print_counter(F("gyro_reinits "), _gyro.counters().reinits);
   console_print_counter(F("gyro_freezes "), _gyro.counters().freezes);
   console_port.print(F(" compass "));
-  print_chip(_mag.chip());
+  console_port.print(flash_text(mag_chip_name_flash(_mag.chip())));
   console_print_counter(F("compass_samples "), _mag.counters().samples);
   console_print_counter(F("lcd_addr "), _lcd.address());
   console_print_counter(F("lcd_failures "), _lcd.failures());

@@ -135,13 +135,21 @@ void twi_poll(uint32_t now_us) {
   SREG = sreg;
 }
 
-bool twi_pop_slave_frame(TwiFrame* out) {
-  if (g_mailbox == nullptr) return false;
+const TwiFrame* twi_slave_frame() {
+  if (g_mailbox == nullptr) return nullptr;
   const uint8_t sreg = SREG;
   cli();
-  const bool ok = g_mailbox->pop(out);
+  const TwiFrame* f = g_mailbox->front();
   SREG = sreg;
-  return ok;
+  return f;
+}
+
+void twi_drop_slave_frame() {
+  if (g_mailbox == nullptr) return;
+  const uint8_t sreg = SREG;
+  cli();
+  g_mailbox->drop();
+  SREG = sreg;
 }
 
 void twi_set_slave_reply(const uint8_t* data, uint8_t len) {

@@ -28,8 +28,10 @@ void twi_request_recovery();
 void twi_begin(uint32_t clock_hz, uint8_t slave_address = 0, TwiSlaveMailbox* mailbox = nullptr);
 /// Timeouts, recovery, and starting queued transfers: call every loop pass with micros() [us].
 void twi_poll(uint32_t now_us);
-/// Oldest frame written to us as a slave; false when none.
-bool twi_pop_slave_frame(TwiFrame* out);
+/// Oldest frame written to us as a slave, read in place until twi_drop_slave_frame(); nullptr
+/// when none (TwiSlaveMailbox::front()).
+const TwiFrame* twi_slave_frame();
+void twi_drop_slave_frame();
 /// Publish the reply to the master's next read (see TwiEngine::set_slave_reply).
 void twi_set_slave_reply(const uint8_t* data, uint8_t len);
 /// True while the master is reading `data` (it must not be overwritten then).

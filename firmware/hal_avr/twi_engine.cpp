@@ -28,12 +28,12 @@ const char* twi_result_name(TwiResult result) {
 
 // ---- slave mailbox -------------------------------------------------------------------------------
 
-bool TwiSlaveMailbox::pop(TwiFrame* out) {
-  if (_count == 0) return false;
-  *out = _frames[_head];
+const TwiFrame* TwiSlaveMailbox::front() const { return _count == 0 ? nullptr : &_frames[_head]; }
+
+void TwiSlaveMailbox::drop() {
+  if (_count == 0) return;
   _head = static_cast<uint8_t>((_head + 1u) % kFrames);
   --_count;
-  return true;
 }
 
 TwiFrame* TwiSlaveMailbox::begin_write() {

@@ -119,8 +119,12 @@ class TwiSlaveMailbox {
  public:
   /// A sensor frame and a GPS frame per control tick, the most a loop pass ever sees.
   static constexpr uint8_t kFrames = 2;
-  /// Oldest frame into *out; false when empty. Caller: interrupts off.
-  bool pop(TwiFrame* out);
+  /// Oldest frame, left in its slot until drop(); nullptr when empty. Caller: interrupts off for
+  /// the call only: the interrupt fills free slots alone, so the frame may be read (in place,
+  /// without a copy) with interrupts on until drop().
+  const TwiFrame* front() const;
+  /// Free the oldest frame's slot. Caller: interrupts off.
+  void drop();
   uint8_t size() const { return _count; }
   /// Frames refused because the loop had not emptied the mailbox.
   uint16_t dropped() const { return _dropped; }

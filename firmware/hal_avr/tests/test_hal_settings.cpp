@@ -5,6 +5,7 @@
 
 #include "hal_avr/boot_config.h"
 #include "hal_avr/hal_settings.h"
+#include "rover/util/flash.h"
 
 using namespace rover::hal;
 using rover::app::BoardConfig;
@@ -43,6 +44,14 @@ TEST(HalSettings, ParsesTransportNames) {
   EXPECT_STREQ(link_transport_name(LinkTransport::kUart), "uart");
 }
 
+TEST(HalSettings, FlashNamesAreTheRamNames) {
+  for (unsigned v = 0; v < 4; ++v) {
+    const LinkTransport t = static_cast<LinkTransport>(v);
+    EXPECT_STREQ(link_transport_name_flash(t), link_transport_name(t)) << v;
+  }
+  EXPECT_STREQ(link_transport_name(static_cast<LinkTransport>(7)), "i2c");
+}
+
 TEST(BootConfig, UsesAValidEepromImage) {
   BoardConfig stored;
   stored.mode = rover::link::Mode::kLine;
@@ -64,7 +73,7 @@ TEST(BootConfig, BlankEepromGivesTheDefaultsPlusTheDefaultCommands) {
   BootStatus b = boot_config(blank, sizeof blank, "", &out);
   EXPECT_EQ(b.stored, ConfigStatus::kBadMagic);
   EXPECT_EQ(b.bad_default_lines, 0);
-  EXPECT_EQ(memcmp(&out, &kDefaultBoardConfig, sizeof out), 0);
+  EXPECT_EQ(memcmp(&out, &rover::util::kFlashDefault<BoardConfig>, sizeof out), 0);
   EXPECT_FLOAT_EQ(out.target_x_m, BoardConfig().target_x_m);
 
   b = boot_config(blank, sizeof blank, "mode line\nobserver kf\n\nbogus words\ntarget 2.5 -1", &out);

@@ -130,4 +130,8 @@ TEST(MagnetometerDecode, ByteOrderAndOverflow) {
   EXPECT_EQ(y, -4096);
   EXPECT_EQ(z, -4096);
   EXPECT_STREQ(mag_chip_name(MagChip::kQmc5883l), "qmc5883l");
+  for (unsigned v = 0; v < 4; ++v) {
+    const MagChip c = static_cast<MagChip>(v);
+    EXPECT_STREQ(mag_chip_name_flash(c), mag_chip_name(c)) << v;
+  }
 }

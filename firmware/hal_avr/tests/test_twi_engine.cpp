@@ -175,12 +175,13 @@ TEST(TwiEngine, SlaveReceiveDeliversTheFrameAtStop) {
   EXPECT_EQ(box.size(), 0) << "nothing before STOP";
   e.on_status(twsr::kSrStop, 0);
   EXPECT_FALSE(e.slave_active());
-  TwiFrame f;
-  ASSERT_TRUE(box.pop(&f));
-  EXPECT_EQ(f.size, 5);
-  EXPECT_EQ(f.bytes[0], 10);
-  EXPECT_EQ(f.bytes[4], 14);
-  EXPECT_FALSE(box.pop(&f));
+  const TwiFrame* f = box.front();
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->size, 5);
+  EXPECT_EQ(f->bytes[0], 10);
+  EXPECT_EQ(f->bytes[4], 14);
+  box.drop();
+  EXPECT_EQ(box.front(), nullptr);
   EXPECT_EQ(e.counters().slave_frames, 1);
 }
 
@@ -191,10 +192,10 @@ TEST(TwiEngine, SlaveOverlongWriteKeepsItsFullLength) {
   e.on_status(twsr::kSrSlaAck, 0);
   for (uint8_t i = 0; i < 40; ++i) e.on_status(twsr::kSrDataAck, i);
   e.on_status(twsr::kSrStop, 0);
-  TwiFrame f;
-  ASSERT_TRUE(box.pop(&f));
-  EXPECT_EQ(f.size, 40) << "the receiver must see it is too long";
-  EXPECT_EQ(f.bytes[kTwiFrameCapacity - 1], kTwiFrameCapacity - 1);
+  const TwiFrame* f = box.front();
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->size, 40) << "the receiver must see it is too long";
+  EXPECT_EQ(f->bytes[kTwiFrameCapacity - 1], kTwiFrameCapacity - 1);
 }
 
 TEST(TwiEngine, SlaveMailboxFullDropsAndCounts) {
@@ -208,9 +209,41 @@ TEST(TwiEngine, SlaveMailboxFullDropsAndCounts) {
   }
   EXPECT_EQ(box.size(), TwiSlaveMailbox::kFrames);
   EXPECT_EQ(box.dropped(), 1);
-  TwiFrame f;
-  ASSERT_TRUE(box.pop(&f));
-  EXPECT_EQ(f.bytes[0], 0) << "oldest first";
+  ASSERT_NE(box.front(), nullptr);
+  EXPECT_EQ(box.front()->bytes[0], 0) << "oldest first";
+}
+
+TEST(TwiEngine, SlaveFrameReadInPlaceIsNotOverwrittenByTheNextWrite) {
+  TwiEngine e;
+  TwiSlaveMailbox box;
+  e.enable_slave(&box);
+  auto write = [&e](uint8_t first, uint8_t n) {
+    e.on_status(twsr::kSrSlaAck, 0);
+    for (uint8_t i = 0; i < n; ++i) e.on_status(twsr::kSrDataAck, static_cast<uint8_t>(first + i));
+    e.on_status(twsr::kSrStop, 0);
+  };
+  write(10, 3);
+  const TwiFrame* f = box.front();
+  ASSERT_NE(f, nullptr);
+  // The next writes arrive (in the interrupt) while the loop still reads the first in place.
+  write(20, 4);
+  write(30, 5);
+  EXPECT_EQ(box.dropped(), 1) << "the third found no free slot";
+  EXPECT_EQ(box.front(), f);
+  EXPECT_EQ(f->size, 3);
+  EXPECT_EQ(f->bytes[0], 10);
+  EXPECT_EQ(f->bytes[2], 12);
+  box.drop();
+  ASSERT_NE(box.front(), nullptr);
+  EXPECT_EQ(box.front()->size, 4);
+  EXPECT_EQ(box.front()->bytes[0], 20);
+  box.drop();
+  EXPECT_EQ(box.front(), nullptr);
+  box.drop();  // empty: nothing to free
+  EXPECT_EQ(box.size(), 0);
+  write(40, 1);
+  ASSERT_NE(box.front(), nullptr);
+  EXPECT_EQ(box.front()->bytes[0], 40);
 }
 
 TEST(TwiEngine, SlaveTransmitAnswersFromThePublishedReply) {

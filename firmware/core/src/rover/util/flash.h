@@ -8,18 +8,16 @@
 // memory reads, so the same code is compiled and tested there unchanged.
 // The AVR side calls avr-libc's memcpy_P, declared here rather than through <avr/pgmspace.h> (the
 // core includes no avr/* header) with avr-libc's exact signature, so a HAL file may include both.
-// hal_avr/progmem.h defines ROVER_PROGMEM to the same attribute (avr-libc's PROGMEM); this
-// header keeps a definition it finds. ROVER_PROGMEM data must sit in the low 64 KB of flash,
-// where avr-libc's linker script puts every .progmem section (before the code).
+// This is the flash API of the HAL too (hal_avr/progmem.h builds on it). ROVER_PROGMEM data must
+// sit in the low 64 KB of flash, where avr-libc's linker script puts every .progmem section
+// (before the code).
 #include <stddef.h>
 #include <stdint.h>
 #include <string.h>
 
 #if defined(__AVR__)
-#ifndef ROVER_PROGMEM
 /// Places a namespace-scope or static constant in flash (an address usable only by the helpers).
 #define ROVER_PROGMEM __attribute__((__progmem__))
-#endif
 /// A string literal in flash; the expression is its flash address (avr-libc's PSTR).
 #define ROVER_PSTR(s)                                    \
   (__extension__({                                       \
@@ -30,9 +28,7 @@ extern "C" {
 void* memcpy_P(void* dest, const void* src, size_t n);
 }
 #else
-#ifndef ROVER_PROGMEM
 #define ROVER_PROGMEM
-#endif
 #define ROVER_PSTR(s) (s)
 #endif
 
