@@ -258,12 +258,77 @@ TEST(EncoderSpeed, DirectionSignAppliesToSpeedAndOdometry) {
   EXPECT_NEAR(enc.distance_m(), -30.0 * kEdgeM, 1e-6);
   enc.set_direction(0);  // released: keeps reverse
   EXPECT_EQ(enc.direction(), -1);
+  // Told to go forward while the edges keep coming every 10 ms: the wheel is still rolling
+  // backwards, and its edges count backwards until it has stopped.
   enc.set_direction(5);
-  EXPECT_EQ(enc.direction(), 1);
+  EXPECT_EQ(enc.direction(), -1);
   for (uint32_t now = 320000; now <= 500000; now += kTickUs) v = d.tick(now);
+  EXPECT_NEAR(v, -kEdgeM / 0.010, 1e-4);
+  EXPECT_EQ(enc.ticks(), -50);
+  enc.update(520000);  // 29 ms without an edge: stopped, the reversal applies
+  EXPECT_EQ(enc.direction(), 1);
+  Driver fwd{&enc, periodic_edges(600000, 10000.0, 20)};
+  for (uint32_t now = 600000; now <= 800000; now += kTickUs) v = fwd.tick(now);
   EXPECT_NEAR(v, kEdgeM / 0.010, 1e-4);
-  EXPECT_EQ(enc.ticks(), -30 + 20);
-  EXPECT_NEAR(enc.distance_m(), -10.0 * kEdgeM, 1e-6);
+  EXPECT_EQ(enc.ticks(), -50 + 20);
+  EXPECT_NEAR(enc.distance_m(), -30.0 * kEdgeM, 1e-6);
+}
+
+TEST(EncoderSpeed, ReversalCountsTheSlowingWheelTheOldWay) {
+  // Forward at 10 ms per edge, then reverse commanded: the wheel slows (intervals 12, 15, 19 ms)
+  // through zero (a 30 ms interval) and speeds up backwards (18, 12, 10 ms).
+  EncoderSpeed enc;
+  enc.set_direction(1);
+  uint32_t t = 0;
+  for (int k = 0; k < 10; ++k) enc.add_edge(t += 10000);
+  EXPECT_EQ(enc.ticks(), 10);
+  enc.set_direction(-1);
+  for (uint32_t dt : {12000u, 15000u, 19000u}) enc.add_edge(t += dt);
+  EXPECT_EQ(enc.ticks(), 13);  // still forward
+  for (uint32_t dt : {30000u, 18000u, 12000u, 10000u}) enc.add_edge(t += dt);
+  EXPECT_EQ(enc.ticks(), 13 - 4);  // the first edge after the stop and on: backwards
+  EXPECT_LT(enc.update(t + 1000), 0.0f);
+}
+
+TEST(EncoderSpeed, ReversalWithoutAGapAppliesAfterTheTimeBound) {
+  // The wheel stopped just after an edge, so the edge back over the same slot came 8 ms later:
+  // no gap shows the reversal. Edges keep coming every 10 ms the new way; after reverse_max_us
+  // (200 ms) the commanded direction applies anyway, so the sign cannot stay wrong while the
+  // wheel speeds up (the speed loop would then drive it ever faster the wrong way).
+  EncoderSpeed enc;
+  uint32_t t = 0;
+  for (int k = 0; k < 10; ++k) enc.add_edge(t += 10000);
+  enc.set_direction(-1);
+  const uint32_t commanded_at = t;
+  enc.add_edge(t += 8000);
+  int32_t before_bound = 0;
+  while (t < commanded_at + 400000) {
+    enc.add_edge(t += 10000);
+    enc.update(t + 500);
+    if (t < commanded_at + 200000) before_bound = enc.ticks();
+  }
+  EXPECT_EQ(before_bound, 10 + 20);  // counted the old way until the bound ...
+  EXPECT_EQ(enc.direction(), -1);    // ... then the new way
+  EXPECT_LT(enc.ticks(), before_bound);
+  EXPECT_LT(enc.update(t + 1000), 0.0f);
+}
+
+TEST(EncoderSpeed, StoppedWheelTakesANewDirectionAtOnceAndZeroGapRestoresTheOldRule) {
+  EncoderSpeed stopped;
+  stopped.set_direction(-1);
+  EXPECT_EQ(stopped.direction(), -1);
+  stopped.add_edge(1000);
+  EXPECT_EQ(stopped.ticks(), -1);
+
+  rover::sensing::EncoderSpeedParams p;
+  p.reverse_gap_us = 0;
+  EncoderSpeed instant(p);
+  instant.add_edge(1000);
+  instant.add_edge(11000);
+  instant.set_direction(-1);
+  EXPECT_EQ(instant.direction(), -1);
+  instant.add_edge(21000);
+  EXPECT_EQ(instant.ticks(), 1 + 1 - 1);
 }
 
 TEST(EncoderSpeed, FirstEdgeAfterAStopDoesNotUseTheStop) {

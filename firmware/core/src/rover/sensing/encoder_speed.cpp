@@ -33,10 +33,27 @@ void EncoderSpeed::reset() {
 }
 
 void EncoderSpeed::set_direction(int8_t direction) {
-  if (direction > 0) {
-    _direction = 1;
-  } else if (direction < 0) {
-    _direction = -1;
+  if (direction == 0) return;
+  const int8_t before = _commanded;
+  _commanded = direction > 0 ? 1 : -1;
+  if (_commanded != before) _pending_timed = false;  // a new reversal: its time starts at the next event
+  // A stopped wheel (no edge history) turns whichever way it is told from its first edge.
+  if (_params.reverse_gap_us == 0 || _hist_count == 0) _direction = _commanded;
+}
+
+void EncoderSpeed::settle_direction(uint32_t t_us, uint32_t gap_us) {
+  if (_commanded == _direction) return;
+  if (!_pending_timed) {
+    _pending_timed = true;
+    _pending_since_us = t_us;
+  }
+  // The gap shows the wheel passing through zero speed; the time bound covers a reversal whose
+  // stop fell just after an edge (the edge back over the same slot comes at once, no gap), which
+  // would otherwise keep the old sign while the wheel speeds up the new way.
+  const int32_t pending_us = elapsed_us(_pending_since_us, t_us);
+  if (gap_us >= _params.reverse_gap_us || (pending_us > 0 && static_cast<uint32_t>(pending_us) >= _params.reverse_max_us)) {
+    _direction = _commanded;
+    _pending_timed = false;
   }
 }
 
@@ -51,8 +68,13 @@ bool EncoderSpeed::add_edge(uint32_t t_us) {
       if (_rejected != UINT32_MAX) ++_rejected;
       return false;
     }
+    // A pending reversal applies to the first edge after a gap long enough for the wheel to
+    // have passed through zero speed.
+    settle_direction(t_us, static_cast<uint32_t>(gap_us));
     // After a stop the interval to the last edge measures the stop, not the speed: start over.
     if (static_cast<uint32_t>(gap_us) > _params.timeout_us) _hist_count = 0;
+  } else {
+    _direction = _commanded;
   }
   _hist_head = static_cast<uint8_t>((_hist_head + 1u) % kHistory);
   _hist_us[_hist_head] = t_us;
@@ -81,6 +103,8 @@ float EncoderSpeed::update(uint32_t now_us) {
   if (_hist_count > 0) {
     const int32_t age_us = elapsed_us(_last_edge_us, now_us);
     if (age_us > 0 && static_cast<uint32_t>(age_us) > _params.timeout_us) _hist_count = 0;
+    // No edge for a reverse gap: the wheel has stopped (or is about to), the reversal applies.
+    settle_direction(now_us, age_us > 0 ? static_cast<uint32_t>(age_us) : 0u);
   }
   if (_params.variant == EncoderSpeedVariant::kSeed) {
     _speed_m_s = update_seed(now_us);

@@ -39,6 +39,14 @@ struct EncoderSpeedParams {
   /// kPeriod: average over an even number of intervals (whole slot periods) when the history allows,
   /// so the slot/bar width asymmetry of a cheap disc cancels instead of alternating the estimate.
   bool whole_slots{true};
+  /// A new commanded direction applies only after a gap of this long without an edge (or at once
+  /// to a stopped wheel): a wheel told to reverse keeps rolling the old way while it slows down,
+  /// and counting those edges the new way put the odometry off by twice the stopping distance
+  /// (several cm per reversal, every pivot of an escape). Around the reversal the wheel passes
+  /// through zero speed, so the edge interval there is long: 25 ms is 0.21 m/s. 0: at once [us].
+  uint32_t reverse_gap_us{25000};
+  /// ... and at the latest this long after the reversal was commanded [us].
+  uint32_t reverse_max_us{200000};
   /// kSeed: length of the counting window [us] (seed: 500 ms).
   uint32_t seed_window_us{500000};
   /// Which estimator update() runs.
@@ -61,6 +69,7 @@ class EncoderSpeed {
 
   /// Commanded rolling direction applied to the following edges and to the speed sign:
   /// > 0 forward, < 0 reverse, 0 keeps the previous one (a released wheel coasts the same way).
+  /// A reversal takes effect once the wheel has slowed to a stop (EncoderSpeedParams::reverse_gap_us).
   void set_direction(int8_t direction);
   /// Offer one edge timestamp [us]; false (and counted) if it is bounce or older than the last edge.
   bool add_edge(uint32_t t_us);
@@ -82,7 +91,7 @@ class EncoderSpeed {
   uint32_t rejected_edges() const { return _rejected; }
   /// Timestamp of the last accepted edge [us]; meaningful when accepted_edges() > 0.
   uint32_t last_edge_us() const { return _last_edge_us; }
-  /// Current direction sign (+1 or -1).
+  /// Direction sign the edges are counted with now (+1 or -1): the commanded one once it applies.
   int8_t direction() const { return _direction; }
   /// Tread travel per edge [m].
   float distance_per_edge() const { return _dist_per_edge_m; }
@@ -91,6 +100,7 @@ class EncoderSpeed {
   void reset();
 
  private:
+  void settle_direction(uint32_t t_us, uint32_t gap_us);
   float update_period(uint32_t now_us) const;
   float update_seed(uint32_t now_us);
   uint32_t history_at(uint8_t age) const;  // 0 = newest accepted edge
@@ -106,6 +116,9 @@ class EncoderSpeed {
   uint32_t _rejected{0};
   int32_t _ticks{0};
   int8_t _direction{1};
+  int8_t _commanded{1};  // the last direction set; becomes _direction after a reverse gap
+  bool _pending_timed{false};     // a reversal is pending and _pending_since_us is its start
+  uint32_t _pending_since_us{0};
   // kSeed window
   bool _window_open{false};
   uint32_t _window_start_us{0};
