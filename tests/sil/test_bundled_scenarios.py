@@ -128,6 +128,17 @@ def test_line_corner_is_one_junction_turn_for_every_seed(seed):
     assert int(np.sum(reverse[1:] & ~reverse[:-1])) == 1, seed
 
 
+def test_default_escape_starts_within_a_second_of_stopping_at_the_box():
+    # The robot reaches the first box at ~3 s and wiggles in front of it (the field points left,
+    # then right: |f| stays large but little of it pulls towards the target). The stagnation test
+    # on the field's pull towards the target starts the escape ~0.5 s later; a test on |f| alone
+    # waited for the 3 s progress window (escape at 7.8 s, target at 16.6 s).
+    r = run("default")
+    starts = [e.t_s for e in r.events if e.kind == "escape_started"]
+    assert starts and starts[0] < 4.5, starts
+    assert r.summary["outcome"] == "reached" and r.summary["time_s"] < 14.0
+
+
 def test_link_blackout_failsafe_stops_within_100_ms_and_resumes():
     r = run("fault-link-blackout")
     s = r.summary

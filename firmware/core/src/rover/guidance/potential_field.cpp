@@ -721,7 +721,11 @@ FieldCommand PotentialField::step(const Vec2& position_m, float yaw_rad, float c
   const float fnorm = field_used ? f.norm() : 0.0f;
   if (_mode == FieldMode::kAttract) {
     bool stagnant = false;
-    if (fnorm < P.stagnation_force_ratio * P.attraction_gain_m_s) {
+    // Weak: little of the field pulls towards the target. At a minimum in front of an obstacle it
+    // can keep a sideways |f| (pointing left, then right: the robot wiggles on the spot) that a
+    // test on |f| alone never calls weak.
+    const float towards = d > 1e-6f ? (f.x * to_target.x + f.y * to_target.y) / d : fnorm;
+    if (towards < P.stagnation_force_ratio * P.attraction_gain_m_s) {
       if (!_weak) {
         _weak = true;
         _weak_since_us = now_us;
