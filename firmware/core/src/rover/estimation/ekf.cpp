@@ -183,10 +183,17 @@ Ekf::UpdateResult Ekf::update_rows(const uint8_t* idx, const float* y, const flo
 bool Ekf::heading_cos_sin(float* cos_yaw, float* sin_yaw) const {
   const float r = _pending.rest_rad;
   if (!_pending.trig_valid || !(util::abs_of(r) < 0.25f)) return false;
-  // cos/sin of the small rest by their series (to r^4 / r^5: below 1e-8 for |r| < 0.25).
+  // cos/sin of the small rest by their series: to r^4 / r^5 (below 4e-7 for |r| < 0.25); the
+  // usual rest, half a frame's turn (|r| <= 0.025 at 2.5 rad/s), needs only r^2 / r^3 (below
+  // 4e-8 for |r| < 0.03), two multiplications and two additions less on the AVR.
   const float r2 = r * r;
-  const float cr = 1.0f + r2 * (-0.5f + r2 * (1.0f / 24.0f));
-  const float sr = r * (1.0f + r2 * (-1.0f / 6.0f + r2 * (1.0f / 120.0f)));
+  float c_tail = -0.5f, s_tail = -1.0f / 6.0f;
+  if (!(util::abs_of(r) < 0.03f)) {
+    c_tail += r2 * (1.0f / 24.0f);
+    s_tail += r2 * (1.0f / 120.0f);
+  }
+  const float cr = 1.0f + r2 * c_tail;
+  const float sr = r * (1.0f + r2 * s_tail);
   *cos_yaw = _pending.c * cr - _pending.s * sr;
   *sin_yaw = _pending.s * cr + _pending.c * sr;
   return true;

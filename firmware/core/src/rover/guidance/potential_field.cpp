@@ -724,8 +724,10 @@ FieldCommand PotentialField::step(const Vec2& position_m, float yaw_rad, float c
     // Weak: little of the field pulls towards the target. At a minimum in front of an obstacle it
     // can keep a sideways |f| (pointing left, then right: the robot wiggles on the spot) that a
     // test on |f| alone never calls weak.
-    const float towards = d > 1e-6f ? (f.x * to_target.x + f.y * to_target.y) / d : fnorm;
-    if (towards < P.stagnation_force_ratio * P.attraction_gain_m_s) {
+    // (f . e) / d < threshold, multiplied out: no division (~500 cycles on the AVR).
+    const float weak_pull = P.stagnation_force_ratio * P.attraction_gain_m_s;
+    const bool weak = d > 1e-6f ? f.x * to_target.x + f.y * to_target.y < weak_pull * d : fnorm < weak_pull;
+    if (weak) {
       if (!_weak) {
         _weak = true;
         _weak_since_us = now_us;
