@@ -74,6 +74,10 @@ def test_motor_board_control_step(report):
     worlds = s["control_step_worst_by_world_us"]
     assert set(worlds) == {"posts", "pocket"}
     assert s["control_step_worst_us"] == max(worlds.values())
+    # The long ticks (control steps, mostly) average between 1 ms and the worst one; the mean over
+    # every tick is far lower (the idle ticks between frames).
+    assert 1000.0 < s["long_tick_mean_us"] <= s["control_step_worst_us"]
+    assert s["tick_mean_us"] < s["long_tick_mean_us"]
     assert s["control_step_worst_us"] <= 5000.0, \
         "worst control step spent its time in: " + "; ".join(s["profile_worst_step"])
 

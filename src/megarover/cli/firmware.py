@@ -232,7 +232,13 @@ def board_summary(name: str, size: dict[str, int], rep: dict[str, Any],
         if pocket is not None:
             out["control_step_worst_by_world_us"] = {"posts": round(_worst(rep, "step"), 1),
                                                       "pocket": round(_worst(pocket, "step"), 1)}
-        out["control_step_mean_us"] = round(float(timing.get("step", {}).get("mean_us", float("nan"))), 1)
+        # The mean over every tick mostly measures the idle ones between frames; the ticks over
+        # 1 ms are the control steps and the few longest pieces of deferred observer work (a GPS
+        # or compass update): their mean is close to the mean control step.
+        step = timing.get("step", {})
+        long_ticks = step.get("pulses_over_1ms", {})
+        out["long_tick_mean_us"] = round(float(long_ticks.get("mean_us", float("nan"))), 1)
+        out["tick_mean_us"] = round(float(step.get("mean_us", float("nan"))), 1)
         targets["control_step_worst_us"] = _check(step_worst <= CONTROL_STEP_WORST_US, step_worst,
                                                   f"<= {CONTROL_STEP_WORST_US:g}")
     out["boot_ms"] = rep.get("boot_ms")
