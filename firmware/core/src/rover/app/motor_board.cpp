@@ -416,8 +416,7 @@ void MotorBoard::control_step(uint32_t now_us, const link::SensorFrame& f, float
   control::CascadeMeasurement m;
   m.yaw_rad = pose().yaw_rad;
   m.yaw_rate_rad_s = f.yaw_rate_rad_s;
-  const float r = _cascade.params().allocation.wheel_radius_m;
-  const float inv_r = r > 0.0f ? 1.0f / r : 0.0f;
+  const float inv_r = _cascade.allocator().inv_radius_per_m();  // computed with the parameters
   m.wheel_left_rad_s = f.v_left_m_s * inv_r;
   m.wheel_right_rad_s = f.v_right_m_s * inv_r;
   _control = _cascade.update(sp, m, dt_s);

@@ -52,10 +52,12 @@ class Allocator {
   float yaw_rate_rad_s(float left_rad_s, float right_rad_s) const;
 
   const AllocationParams& params() const { return _params; }
+  /// 1 / wheel radius, 0 for a radius that is not positive: tread speed [m/s] -> wheel [rad/s].
+  float inv_radius_per_m() const { return _inv_radius; }
   void set_params(const AllocationParams& params) {
     _params = params;
     _turn_gain = params.alpha * params.track_m / (2.0f * params.wheel_radius_m);
-    _inv_radius = 1.0f / params.wheel_radius_m;
+    _inv_radius = params.wheel_radius_m > 0.0f ? 1.0f / params.wheel_radius_m : 0.0f;
     _inv_turn_gain = 1.0f / _turn_gain;
   }
 

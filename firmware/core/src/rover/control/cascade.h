@@ -118,6 +118,7 @@ class Cascade {
   void reset();
 
   const CascadeParams& params() const { return _params; }
+  const Allocator& allocator() const { return _allocator; }
   void set_params(const CascadeParams& params);
   const Pid& heading_pid() const { return _heading; }
   const Pid& left_pid() const { return _left; }

@@ -4,6 +4,7 @@
 #include <math.h>
 
 #include "rover/math/angle.h"
+#include "rover/math/vec2.h"
 #include "rover/util/float_bits.h"
 #include "rover/util/scalar.h"
 
@@ -194,8 +195,9 @@ bool Ekf::heading_cos_sin(float* cos_yaw, float* sin_yaw) const {
   }
   const float cr = 1.0f + r2 * c_tail;
   const float sr = r * (1.0f + r2 * s_tail);
-  *cos_yaw = _pending.c * cr - _pending.s * sr;
-  *sin_yaw = _pending.s * cr + _pending.c * sr;
+  const math::Vec2 u = math::Vec2(_pending.c, _pending.s).rotated(cr, sr);
+  *cos_yaw = u.x;
+  *sin_yaw = u.y;
   return true;
 }
 

@@ -419,6 +419,13 @@ namespace {
 constexpr int32_t kMaxSummaryShiftMm = 2000;
 }  // namespace
 
+void PotentialField::summary_slots(MemoryScan* scan, Nearest** slots) {
+  // The one order of Summary's slots, which current_scan()'s kAheadUsed bits also follow.
+  Nearest* const order[Summary::kSlots] = {&scan->nearest,   &scan->unseen[0], &scan->unseen[1], &scan->follow[0],
+                                           &scan->follow[1], &scan->other[0],  &scan->other[1],  &scan->clearance};
+  for (uint8_t k = 0; k < Summary::kSlots; ++k) slots[k] = order[k];
+}
+
 void PotentialField::rescan() const {
   const ScanFrame& fr = _pending.frame;
   Summary& sum = _summary;
@@ -434,8 +441,8 @@ void PotentialField::rescan() const {
   }
   MemoryScan scan;
   scan_memory(fr, with_corridor ? &corridor : nullptr, &scan);
-  const Nearest* found[Summary::kSlots] = {&scan.nearest,   &scan.unseen[0], &scan.unseen[1], &scan.follow[0],
-                                           &scan.follow[1], &scan.other[0],  &scan.other[1],  &scan.clearance};
+  Nearest* found[Summary::kSlots];
+  summary_slots(&scan, found);
   sum.found_mask = 0;
   for (uint8_t k = 0; k < Summary::kSlots; ++k) {
     if (!found[k]->found()) continue;
@@ -460,8 +467,8 @@ bool PotentialField::current_scan(const ScanFrame& fr, MemoryScan* out) const {
     return false;
   }
   out->corridor_blocked = sum.corridor_blocked;
-  Nearest* found[Summary::kSlots] = {&out->nearest,   &out->unseen[0], &out->unseen[1], &out->follow[0],
-                                     &out->follow[1], &out->other[0],  &out->other[1],  &out->clearance};
+  Nearest* found[Summary::kSlots];
+  summary_slots(out, found);
   // The body coordinates only where a consumer reads them (each product is a library call on
   // the AVR): ahead for the nearest, the boundaries and the clearance, left for the nearest.
   constexpr uint8_t kAheadUsed = (1u << 0) | (1u << 3) | (1u << 4) | (1u << 7);
@@ -536,7 +543,7 @@ Vec2 PotentialField::follow_direction(const MemoryScan& scan, const ScanFrame& f
   if (d > _params.follow_range_m || !(d > 1e-4f)) {
     // Lost the boundary (e.g. round a thin end faster than the memory refreshed): arc back towards
     // it, heading yaw + side * 0.5 rad.
-    dir = Vec2(fr.c * kCosLostTurn - side * fr.s * kSinLostTurn, fr.s * kCosLostTurn + side * fr.c * kSinLostTurn);
+    dir = Vec2(fr.c, fr.s).rotated(kCosLostTurn, side * kSinLostTurn);
   } else {
     const float inv_d = 1.0f / d;
     const float to_unit = -kMPerMm * inv_d;  // mm offset -> unit vector, one product for both
@@ -642,7 +649,7 @@ FieldCommand PotentialField::from_world(const Vec2& position_m, float yaw_rad, f
   for (uint8_t i = 0; points != nullptr && i < count && n < kMaxPoints; ++i) {
     if (!finite_vec(points[i].position_m) || !util::is_finite_bits(points[i].bearing_rad)) continue;
     const Vec2 d = points[i].position_m - position_m;
-    echoes[n].offset_m = Vec2(cos_yaw * d.x + sin_yaw * d.y, cos_yaw * d.y - sin_yaw * d.x);
+    echoes[n].offset_m = d.rotated(cos_yaw, -sin_yaw);
     echoes[n].bearing_rad = points[i].bearing_rad;
     ++n;
   }
@@ -686,7 +693,7 @@ FieldCommand PotentialField::step(const Vec2& position_m, float yaw_rad, float c
   if (P.variant == FieldVariant::kSeed) {
     Vec2 fb;  // body frame, rotated into the world once
     for (uint8_t i = 0; i < n; ++i) fb += repulsion_of(-pts[i].offset_m, pts[i].bearing_rad);
-    f += Vec2(cos_yaw * fb.x - sin_yaw * fb.y, sin_yaw * fb.x + cos_yaw * fb.y);
+    f += fb.rotated(cos_yaw, sin_yaw);
     cmd.force_m_s = f;
     if (reached_check(d, yaw_rad, now_us, &cmd)) return cmd;
     return seed_step(yaw_rad, pts, n, cmd);
@@ -821,7 +828,7 @@ __attribute__((noinline)) void PotentialField::absorb_echoes(const BodyEcho* ech
     if (f != nullptr) fb -= repulsion_default(b, b_sq);  // the law at r = -b
     if (b.x > 0.0f && b_sq < clear_sq && util::abs_of(b.y) < half) *clearance = util::min_of(*clearance, b.x);
   }
-  if (f != nullptr) *f += Vec2(fr.c * fb.x - fr.s * fb.y, fr.s * fb.x + fr.c * fb.y);
+  if (f != nullptr) *f += fb.rotated(fr.c, fr.s);
 }
 
 bool PotentialField::reached_check(float d, float yaw_rad, uint32_t now_us, FieldCommand* cmd) {

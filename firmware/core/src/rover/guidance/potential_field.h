@@ -302,6 +302,8 @@ class PotentialField {
   void forget_old(uint32_t now_us) const;
   void scan_memory(const ScanFrame& fr, const Corridor* corridor, MemoryScan* out) const;
   void upkeep(const ScanFrame& fr, const BodyEcho* echoes, uint8_t n, uint32_t now_us) const;
+  /// The slots of a MemoryScan in Summary's order.
+  static void summary_slots(MemoryScan* scan, Nearest** slots);
   void rescan() const;
   void settle() const;
   bool current_scan(const ScanFrame& fr, MemoryScan* out) const;

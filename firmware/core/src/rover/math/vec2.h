@@ -28,10 +28,9 @@ struct Vec2 {
   /// Angle from +x, CCW, in (-pi, pi].
   float angle_rad() const { return atan2f(y, x); }
   /// Rotated CCW by a_rad.
-  Vec2 rotated(float a_rad) const {
-    const float c = cosf(a_rad), s = sinf(a_rad);
-    return Vec2(c * x - s * y, s * x + c * y);
-  }
+  Vec2 rotated(float a_rad) const { return rotated(cosf(a_rad), sinf(a_rad)); }
+  /// Rotated CCW by the angle whose cosine and sine are given (no trigonometry).
+  constexpr Vec2 rotated(float cos_a, float sin_a) const { return Vec2(cos_a * x - sin_a * y, sin_a * x + cos_a * y); }
   static Vec2 from_polar(float r, float a_rad) { return Vec2(r * cosf(a_rad), r * sinf(a_rad)); }
 };
 
