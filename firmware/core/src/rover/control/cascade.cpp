@@ -127,7 +127,8 @@ SideCommand Cascade::side_step(Pid* pid, float wheel_cmd_rad_s, float wheel_meas
   const float u = pid->update(wheel_cmd_rad_s, wheel_meas_rad_s, dt_s, ff);
   out.command_pwm = u;
   out.feedforward_pwm = ff;
-  const float mag = util::min_of(fabsf(u), PwmMap::kPwmMax);
+  // The cast is for avr-libc, whose fabsf() returns double (the same 32 bits there).
+  const float mag = util::min_of(static_cast<float>(fabsf(u)), PwmMap::kPwmMax);
   out.direction = u < 0.0f ? MotorDirection::kBackward : MotorDirection::kForward;
   // Inside the dead band the motor gets 0 V anyway; say so instead of sending a useless duty cycle.
   // The integrator keeps running, so a small set-point still ends up above the band.
