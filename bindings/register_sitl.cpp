@@ -61,7 +61,7 @@ namespace {
 #define SITL_CIRCLE(X, T) X(T, cx) X(T, cy) X(T, r)
 #define SITL_WALL(X, T) X(T, x0) X(T, y0) X(T, x1) X(T, y1)
 #define SITL_TAPE(X, T) X(T, points)
-#define SITL_MAGNETIC(X, T) X(T, cx) X(T, cy) X(T, radius_m) X(T, deflection_rad)
+#define SITL_MAGNETIC(X, T) X(T, cx) X(T, cy) X(T, radius_m) X(T, deflection_rad) X(T, field_scale)
 #define SITL_WORLD(X, T)                                                                                   \
   X(T, boxes) X(T, circles) X(T, walls) X(T, tape_width_m) X(T, tapes) X(T, magnetic) X(T, has_gps_origin) \
   X(T, origin_lat_deg) X(T, origin_lon_deg)

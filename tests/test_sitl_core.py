@@ -182,3 +182,20 @@ def test_progress_callback_and_stepper_give_the_same_run():
         pass
     assert s.finished and s.time_s == pytest.approx(2.0)
     assert s.result()["x_m"].tobytes() == r["x_m"].tobytes()
+
+
+def test_compass_disturbance_field_scale_reaches_the_simulator(tmp_path):
+    # The scenario key is bound through to the world's magnetic region (it used to raise "not
+    # supported by this build" for any value but 1).
+    from megarover.scenario import load_scenario
+    from megarover.sitl import build_config
+
+    path = tmp_path / "s.yaml"
+    path.write_text("name: s\nmode: target\nduration_s: 1\ntarget: {x_m: 1.0, y_m: 0.0}\nfaults:\n"
+                    "  - {compass_disturbance: {center_m: [1, 0], radius_m: 0.5, deflection_deg: 40,"
+                    " field_scale: 0.5}}\n")
+    regions = build_config(load_scenario(path), seed=1).world.magnetic
+    assert len(regions) == 1
+    assert regions[0].field_scale == pytest.approx(0.5)
+    assert regions[0].deflection_rad == pytest.approx(math.radians(40))
+    assert T.MagneticRegion().field_scale == 1.0

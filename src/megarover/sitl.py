@@ -44,10 +44,6 @@ COUNTER_NAMES = (
 )
 
 _SONAR_INDEX = {"left": 0, "middle": 1, "right": 2, "all": -1}
-# Line-follower states (rover::guidance::LineState) the outcome needs.
-_LINE_END, _LINE_LOST = 11, 12
-# Potential-field mode kReached.
-_FIELD_REACHED = 2
 
 
 def _core_sitl() -> Any:
@@ -253,14 +249,9 @@ def _world(sitl: Any, scenario: Scenario) -> Any:
     for fault in scenario.faults:
         if fault.kind == "compass_disturbance":
             spec = fault.spec
-            region = _set_fields(sitl.MagneticRegion(), {
+            regions.append(_set_fields(sitl.MagneticRegion(), {
                 "cx": spec.center_m[0], "cy": spec.center_m[1], "radius_m": spec.radius_m,
-                "deflection_rad": math.radians(spec.deflection_deg)})
-            if hasattr(region, "field_scale"):
-                region.field_scale = float(spec.field_scale)
-            elif spec.field_scale != 1.0:
-                raise ValueError("compass_disturbance.field_scale is not supported by this build")
-            regions.append(region)
+                "deflection_rad": math.radians(spec.deflection_deg), "field_scale": spec.field_scale}))
     world.boxes, world.circles, world.walls, world.magnetic = boxes, circles, walls, regions
     line = scenario.world.line
     if line is not None:
@@ -464,6 +455,9 @@ def outcome_of(result: RunResult) -> str:
     stopped at the end of the line (or was still on the tape when the time was up), ``lost`` when
     it gave up searching or ended off the tape, ``stopped`` when the failsafe held it.
     """
+    from megarover import _core
+
+    guidance = _core.guidance  # the states' numbers as the firmware core defines them
     info, a, sc = result.info, result.arrays, result.scenario
     if info.get("collided"):
         return "collision"
@@ -474,13 +468,13 @@ def outcome_of(result: RunResult) -> str:
         if truth_reached_time(result) is not None:
             return "reached"
         board_arrived = any(e.kind == "target_reached" for e in result.events)
-        if failsafe_at_end or board_arrived or final_state == _FIELD_REACHED:
+        if failsafe_at_end or board_arrived or final_state == guidance.FieldMode.reached.value:
             return "stopped"
         return "timeout"
     line_result = info.get("line_result") or ""
-    if line_result == "end" or final_state == _LINE_END:
+    if line_result == "end" or final_state == guidance.LineState.end.value:
         return "completed"
-    if line_result == "lost" or final_state == _LINE_LOST:
+    if line_result == "lost" or final_state == guidance.LineState.lost.value:
         return "lost"
     if failsafe_at_end:
         return "stopped"
