@@ -215,8 +215,11 @@ void Stepper::after_plant_step() {
   if (_clear_budget_m > 0.0) return;
   const World& w = _config.world;
   const double length = _config.robot_length_m, width = _config.robot_width_m;
-  const bool hit = w.collides(s.x_m, s.y_m, s.yaw_rad, length, width);
-  _clear_budget_m = hit ? 0.0 : w.clearance_m(s.x_m, s.y_m, s.yaw_rad, length, width) - 1e-9;
+  // One pass over the obstacles: any overlap makes the clearance 0, so the overlap test is only
+  // needed to tell a contact from a footprint that merely touches (clearance exactly 0).
+  const double clearance = w.clearance_m(s.x_m, s.y_m, s.yaw_rad, length, width);
+  const bool hit = !(clearance > 0.0) && w.collides(s.x_m, s.y_m, s.yaw_rad, length, width);
+  _clear_budget_m = hit ? 0.0 : clearance - 1e-9;
   if (hit && !_colliding) {
     ++_result.counters.collisions;
     if (!_result.collided) {
