@@ -2,6 +2,7 @@
 #include "hal_avr/lcd_pcf8574.h"
 
 #include "hal_avr/twi.h"
+#include "rover/app/board_clock.h"
 #include "rover/util/flash.h"
 
 namespace rover {
@@ -9,7 +10,6 @@ namespace hal {
 
 namespace {
 
-bool reached(uint32_t now_us, uint32_t due_us) { return static_cast<int32_t>(now_us - due_us) >= 0; }
 
 // Probe order: the two usual addresses first.
 const uint8_t kProbeAddresses[] ROVER_PROGMEM = {0x27, 0x3F, 0x20, 0x21, 0x22, 0x23, 0x24, 0x25,
@@ -176,10 +176,10 @@ void LcdPcf8574::on_idle(uint32_t now_us) {
       start(1);
       return;
     case State::kBackoff:
-      if (reached(now_us, _wait_until_us)) begin(now_us);
+      if (app::time_reached(now_us, _wait_until_us)) begin(now_us);
       return;
     case State::kInit: {
-      if (!reached(now_us, _wait_until_us)) return;
+      if (!app::time_reached(now_us, _wait_until_us)) return;
       const uint8_t v = util::flash_byte(&kInitValue[_step]);
       if ((v & 0x80u) != 0) {
         lcd_encode_nibble(static_cast<uint8_t>(v & 0x0Fu), false, _params.backlight, _tx);

@@ -2,6 +2,7 @@
 #include "hal_avr/magnetometer.h"
 
 #include "hal_avr/twi.h"
+#include "rover/app/board_clock.h"
 #include "rover/util/flash.h"
 
 namespace rover {
@@ -28,7 +29,6 @@ constexpr uint8_t kQmcChipIdValue = 0xFF;
 constexpr uint8_t kQmcControl1Value = 0x15;  // OSR 512 (00), 8 G (01), 50 Hz (01), continuous (01)
 constexpr uint8_t kQmcSetResetValue = 0x01;  // datasheet: SET/RESET period 0x01
 
-bool reached(uint32_t now_us, uint32_t due_us) { return static_cast<int32_t>(now_us - due_us) >= 0; }
 
 int16_t be16(const uint8_t* b) { return static_cast<int16_t>(static_cast<uint16_t>((b[0] << 8) | b[1])); }
 int16_t le16(const uint8_t* b) { return static_cast<int16_t>(static_cast<uint16_t>((b[1] << 8) | b[0])); }
@@ -169,7 +169,7 @@ void Magnetometer::on_idle(uint32_t now_us) {
       start(kQmcAddress, 1, 1);
       return;
     case State::kBackoff:
-      if (reached(now_us, _since_us + _params.retry_us)) restart_detection(now_us);
+      if (app::time_reached(now_us, _since_us + _params.retry_us)) restart_detection(now_us);
       return;
     case State::kConfigure: {
       // HMC5883L: config A, config B, mode. QMC5883L: SET/RESET period, CONTROL2 defaults (no soft
@@ -193,9 +193,8 @@ void Magnetometer::on_idle(uint32_t now_us) {
       return;
     }
     case State::kRunning:
-      if (reached(now_us, _next_read_us)) {
-        _next_read_us += _params.period_us;
-        if (reached(now_us, _next_read_us)) _next_read_us = now_us + _params.period_us;
+      if (app::time_reached(now_us, _next_read_us)) {
+        _next_read_us = app::next_deadline(now_us, _next_read_us, _params.period_us);
         if (_chip == MagChip::kQmc5883l) {
           _tx[0] = kQmcData;
           start(kQmcAddress, 1, 7);

@@ -2,6 +2,7 @@
 #include "hal_avr/mpu6050.h"
 
 #include "hal_avr/twi.h"
+#include "rover/app/board_clock.h"
 
 namespace rover {
 namespace hal {
@@ -18,7 +19,6 @@ constexpr uint8_t kDeviceReset = 0x80;
 constexpr uint8_t kClockPllX = 0x01;  // wake (SLEEP = 0), clock from the X gyro PLL (datasheet advice)
 constexpr uint8_t kConfigSteps = 4;
 
-bool reached(uint32_t now_us, uint32_t due_us) { return static_cast<int32_t>(now_us - due_us) >= 0; }
 
 }  // namespace
 
@@ -164,13 +164,13 @@ void Mpu6050::on_idle(uint32_t now_us) {
       probe();
       return;
     case Mpu6050State::kBackoff:
-      if (reached(now_us, _since_us + _params.retry_us)) {
+      if (app::time_reached(now_us, _since_us + _params.retry_us)) {
         _state = Mpu6050State::kProbe;
         probe();
       }
       return;
     case Mpu6050State::kReset:
-      if (reached(now_us, _since_us + _params.reset_wait_us)) {
+      if (app::time_reached(now_us, _since_us + _params.reset_wait_us)) {
         _state = Mpu6050State::kConfigure;
         _step = 0;
         write_config_step();
@@ -180,9 +180,8 @@ void Mpu6050::on_idle(uint32_t now_us) {
       write_config_step();
       return;
     case Mpu6050State::kRunning:
-      if (reached(now_us, _next_read_us)) {
-        _next_read_us += _params.period_us;
-        if (reached(now_us, _next_read_us)) _next_read_us = now_us + _params.period_us;  // fell behind
+      if (app::time_reached(now_us, _next_read_us)) {
+        _next_read_us = app::next_deadline(now_us, _next_read_us, _params.period_us);
         _tx[0] = kRegGyroZoutH;
         start(_address, 1, 2);
       }

@@ -201,7 +201,7 @@ void SensorHal::write(uint32_t now_us, const app::SensorOutputs& out) {
     memcpy(_gps_frame, out.gps_frame, out.gps_frame_size);
     _gps_frame_size = out.gps_frame_size;
   }
-  const bool second_half = !_status_read_due || static_cast<int32_t>(now_us - _status_read_due_us) >= 0;
+  const bool second_half = !_status_read_due || app::time_reached(now_us, _status_read_due_us);
   if (_gps_frame_size > 0 && second_half) {
     _link.send(_gps_frame, _gps_frame_size);
     _gps_frame_size = 0;

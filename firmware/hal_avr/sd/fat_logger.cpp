@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "rover/log/log_name.h"
+#include "rover/util/byte_codec.h"
 
 namespace rover {
 namespace sd {
@@ -50,20 +51,6 @@ constexpr uint32_t kMaxFat32Clusters = 0x0FFFFFF5u;
 // A repair step undoes one FAT or directory change; our own cuts need at most three.
 constexpr uint8_t kMaxRepairSteps = 16;
 
-uint16_t get16(const uint8_t* p) { return static_cast<uint16_t>(p[0] | (p[1] << 8)); }
-uint32_t get32(const uint8_t* p) {
-  return static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8) |
-         (static_cast<uint32_t>(p[2]) << 16) | (static_cast<uint32_t>(p[3]) << 24);
-}
-void put16(uint8_t* p, uint16_t v) {
-  p[0] = static_cast<uint8_t>(v);
-  p[1] = static_cast<uint8_t>(v >> 8);
-}
-void put32(uint8_t* p, uint32_t v) {
-  put16(p, static_cast<uint16_t>(v));
-  put16(p + 2, static_cast<uint16_t>(v >> 16));
-}
-
 bool is_power_of_two(uint32_t v) { return v != 0 && (v & (v - 1)) == 0; }
 
 uint8_t log2_of(uint32_t v) {
@@ -98,7 +85,7 @@ bool has_jump(const uint8_t* b) { return (b[0] == 0xEB && b[2] == 0x90) || b[0] 
 // Sector 0 of a superfloppy: a jump, a sector size and a media byte (parse_bpb checks the rest).
 // An MBR does not pass: its code starts without a jump, or (GRUB: EB 63 90) leaves the BPB zero.
 bool looks_like_boot_sector(const uint8_t* b) {
-  const uint16_t bps = get16(b + 11);
+  const uint16_t bps = util::get_u16(b + 11);
   return has_jump(b) && bps >= 512 && bps <= 4096 && is_power_of_two(bps) && (b[21] == 0xF0 || b[21] >= 0xF8);
 }
 
@@ -231,7 +218,7 @@ FatStatus FatLogger::mount() {
 
 FatStatus FatLogger::parse_volume() {
   if (!load(0)) return FatStatus::kIoError;
-  if (get16(_buf + kSignatureOffset) != 0xAA55u) return FatStatus::kNoFileSystem;
+  if (util::get_u16(_buf + kSignatureOffset) != 0xAA55u) return FatStatus::kNoFileSystem;
   if (looks_like_boot_sector(_buf)) return parse_bpb(0, 0);
   // MBR: copy the candidates out, parse_bpb() reuses the buffer.
   uint32_t start[4];
@@ -242,9 +229,9 @@ FatStatus FatLogger::parse_volume() {
     const uint8_t* e = _buf + kPartitionTableOffset + 16u * i;
     if (e[0] != 0x00 && e[0] != 0x80) return FatStatus::kNoFileSystem;  // not a partition table
     if (e[4] == 0xEE) gpt = true;
-    if (!is_fat_partition(e[4]) || get32(e + 8) == 0 || get32(e + 12) == 0) continue;
-    start[n] = get32(e + 8);
-    count[n] = get32(e + 12);
+    if (!is_fat_partition(e[4]) || util::get_u32(e + 8) == 0 || util::get_u32(e + 12) == 0) continue;
+    start[n] = util::get_u32(e + 8);
+    count[n] = util::get_u32(e + 12);
     ++n;
   }
   FatStatus result = gpt ? FatStatus::kUnsupported : FatStatus::kNoFileSystem;
@@ -259,19 +246,19 @@ FatStatus FatLogger::parse_volume() {
 FatStatus FatLogger::parse_bpb(uint32_t volume_lba, uint32_t volume_sectors) {
   if (!load(volume_lba)) return FatStatus::kIoError;
   const uint8_t* b = _buf;
-  if (get16(b + kSignatureOffset) != 0xAA55u) return FatStatus::kNoFileSystem;
-  if (get32(b + 3) == 0x41465845u || get32(b + 3) == 0x5346544Eu) {  // "EXFA"T, "NTFS" OEM names
+  if (util::get_u16(b + kSignatureOffset) != 0xAA55u) return FatStatus::kNoFileSystem;
+  if (util::get_u32(b + 3) == 0x41465845u || util::get_u32(b + 3) == 0x5346544Eu) {  // "EXFA"T, "NTFS" OEM names
     return FatStatus::kUnsupported;
   }
   if (!has_jump(b)) return FatStatus::kNoFileSystem;
-  const uint16_t bytes_per_sector = get16(b + 11);
+  const uint16_t bytes_per_sector = util::get_u16(b + 11);
   const uint8_t sectors_per_cluster = b[13];
-  const uint16_t reserved = get16(b + 14);
+  const uint16_t reserved = util::get_u16(b + 14);
   const uint8_t fats = b[16];
-  const uint16_t root_entries = get16(b + 17);
-  const uint16_t total16 = get16(b + 19);
-  const uint16_t fat_size16 = get16(b + 22);
-  const uint32_t total32 = get32(b + 32);
+  const uint16_t root_entries = util::get_u16(b + 17);
+  const uint16_t total16 = util::get_u16(b + 19);
+  const uint16_t fat_size16 = util::get_u16(b + 22);
+  const uint32_t total32 = util::get_u32(b + 32);
   if (bytes_per_sector != kBlockSize) {
     return (bytes_per_sector > kBlockSize && bytes_per_sector <= 4096 && is_power_of_two(bytes_per_sector))
                ? FatStatus::kUnsupported
@@ -285,17 +272,17 @@ FatStatus FatLogger::parse_bpb(uint32_t volume_lba, uint32_t volume_sectors) {
     return FatStatus::kBadBootSector;
   }
   const bool fat32 = fat_size16 == 0;
-  const uint32_t fat_size = fat32 ? get32(b + 36) : fat_size16;
+  const uint32_t fat_size = fat32 ? util::get_u32(b + 36) : fat_size16;
   if (fat_size == 0 || fat_size > total) return FatStatus::kBadBootSector;
   uint32_t root_cluster = 0;
   uint16_t fsinfo = 0;
   uint16_t ext_flags = 0;
   if (fat32) {
     if (root_entries != 0 || total16 != 0) return FatStatus::kBadBootSector;
-    if (get16(b + 42) != 0) return FatStatus::kUnsupported;  // FAT32 version
-    ext_flags = get16(b + 40);
-    root_cluster = get32(b + 44);
-    fsinfo = get16(b + 48);
+    if (util::get_u16(b + 42) != 0) return FatStatus::kUnsupported;  // FAT32 version
+    ext_flags = util::get_u16(b + 40);
+    root_cluster = util::get_u32(b + 44);
+    fsinfo = util::get_u16(b + 48);
   } else if (root_entries == 0) {
     return FatStatus::kBadBootSector;
   }
@@ -343,13 +330,13 @@ FatStatus FatLogger::invalidate_free_count() {
   // fsck checks it); "unknown" is legal and makes the OS count. The next-free hint is only read.
   if (_fsinfo_lba == 0) return FatStatus::kOk;
   if (!load(_fsinfo_lba)) return FatStatus::kIoError;
-  if (get32(_buf) != kFsInfoLead || get32(_buf + 484) != kFsInfoStruct || get32(_buf + 508) != kFsInfoTrail) {
+  if (util::get_u32(_buf) != kFsInfoLead || util::get_u32(_buf + 484) != kFsInfoStruct || util::get_u32(_buf + 508) != kFsInfoTrail) {
     return FatStatus::kOk;
   }
-  const uint32_t next = get32(_buf + kFsInfoNextFree);
+  const uint32_t next = util::get_u32(_buf + kFsInfoNextFree);
   if (_alloc_hint == 2 && is_next(next)) _alloc_hint = next;
-  if (get32(_buf + kFsInfoFreeCount) == kUnknown) return FatStatus::kOk;
-  put32(_buf + kFsInfoFreeCount, kUnknown);
+  if (util::get_u32(_buf + kFsInfoFreeCount) == kUnknown) return FatStatus::kOk;
+  util::put_u32(_buf + kFsInfoFreeCount, kUnknown);
   return store(_fsinfo_lba) ? FatStatus::kOk : FatStatus::kIoError;
 }
 
@@ -360,7 +347,7 @@ bool FatLogger::fat_get(uint32_t cluster, uint32_t* value) {
   const uint32_t offset = _type == FatType::kFat16 ? cluster * 2u : cluster * 4u;
   if (!load(_fat_lba + offset / kBlockSize)) return false;
   const uint8_t* p = _buf + offset % kBlockSize;
-  *value = _type == FatType::kFat16 ? get16(p) : (get32(p) & kFat32Mask);
+  *value = _type == FatType::kFat16 ? util::get_u16(p) : (util::get_u32(p) & kFat32Mask);
   return true;
 }
 
@@ -373,9 +360,9 @@ bool FatLogger::fat_set(uint32_t cluster, uint32_t value, bool first_copy_last) 
   if (!load(lba)) return false;
   uint8_t* p = _buf + offset % kBlockSize;
   if (_type == FatType::kFat16) {
-    put16(p, static_cast<uint16_t>(value));
+    util::put_u16(p, static_cast<uint16_t>(value));
   } else {
-    put32(p, (get32(p) & ~kFat32Mask) | (value & kFat32Mask));  // the top 4 bits are reserved
+    util::put_u32(p, (util::get_u32(p) & ~kFat32Mask) | (value & kFat32Mask));  // the top 4 bits are reserved
   }
   for (uint8_t i = 0; i < _fat_copies; ++i) {
     const uint8_t copy = first_copy_last ? static_cast<uint8_t>(_fat_copies - 1u - i) : i;
@@ -393,13 +380,13 @@ bool FatLogger::fat_link(uint32_t from, uint32_t to) {
   const uint32_t lba = _fat_lba + offset / kBlockSize;
   if (!load(lba)) return false;
   if (_type == FatType::kFat16) {
-    put16(_buf + (from * 2u) % kBlockSize, static_cast<uint16_t>(to));
-    put16(_buf + (to * 2u) % kBlockSize, static_cast<uint16_t>(kFat16Eoc));
+    util::put_u16(_buf + (from * 2u) % kBlockSize, static_cast<uint16_t>(to));
+    util::put_u16(_buf + (to * 2u) % kBlockSize, static_cast<uint16_t>(kFat16Eoc));
   } else {
     uint8_t* pf = _buf + (from * 4u) % kBlockSize;
     uint8_t* pt = _buf + (to * 4u) % kBlockSize;
-    put32(pf, (get32(pf) & ~kFat32Mask) | to);
-    put32(pt, (get32(pt) & ~kFat32Mask) | kFat32Eoc);
+    util::put_u32(pf, (util::get_u32(pf) & ~kFat32Mask) | to);
+    util::put_u32(pt, (util::get_u32(pt) & ~kFat32Mask) | kFat32Eoc);
   }
   for (uint8_t i = 0; i < _fat_copies; ++i) {
     if (!store(lba + i * _fat_sectors)) return false;
@@ -488,9 +475,9 @@ FatStatus FatLogger::scan_root(ScanResult* out) {
         out->newest_number = number;
         out->newest_lba = lba;
         out->newest_index = i;
-        out->newest_start = (fat16 ? 0u : static_cast<uint32_t>(get16(e + kDirClusterHigh)) << 16) |
-                            get16(e + kDirClusterLow);
-        out->newest_size = get32(e + kDirFileSize);
+        out->newest_start = (fat16 ? 0u : static_cast<uint32_t>(util::get_u16(e + kDirClusterHigh)) << 16) |
+                            util::get_u16(e + kDirClusterLow);
+        out->newest_size = util::get_u32(e + kDirFileSize);
       }
     }
   }
@@ -568,9 +555,9 @@ FatStatus FatLogger::repair_log(const ScanResult& scan) {
       if (count < needed) size = count == 0 ? 0u : chain_bytes_max;
       if (!load(scan.newest_lba)) return FatStatus::kIoError;
       uint8_t* e = _buf + scan.newest_index * kDirEntrySize;
-      put16(e + kDirClusterHigh, _type == FatType::kFat32 ? static_cast<uint16_t>(start >> 16) : 0u);
-      put16(e + kDirClusterLow, static_cast<uint16_t>(start));
-      put32(e + kDirFileSize, size);
+      util::put_u16(e + kDirClusterHigh, _type == FatType::kFat32 ? static_cast<uint16_t>(start >> 16) : 0u);
+      util::put_u16(e + kDirClusterLow, static_cast<uint16_t>(start));
+      util::put_u32(e + kDirFileSize, size);
       if (!store(scan.newest_lba)) return FatStatus::kIoError;
       continue;
     }
@@ -633,11 +620,11 @@ FatStatus FatLogger::open_next_log() {
   memcpy(e, name, 8);       // "LOGnnnnn"
   memcpy(e + 8, name + 9, 3);  // "CSV"
   e[kDirAttr] = kAttrArchive;
-  put16(e + kDirCrtTime, _time);
-  put16(e + kDirCrtDate, _date);
-  put16(e + kDirAccDate, _date);
-  put16(e + kDirWrtTime, _time);
-  put16(e + kDirWrtDate, _date);
+  util::put_u16(e + kDirCrtTime, _time);
+  util::put_u16(e + kDirCrtDate, _date);
+  util::put_u16(e + kDirAccDate, _date);
+  util::put_u16(e + kDirWrtTime, _time);
+  util::put_u16(e + kDirWrtDate, _date);
   if (!store(lba)) return io_error();
   _open = true;
   _dir_lba = lba;
@@ -656,12 +643,12 @@ FatStatus FatLogger::open_next_log() {
 // The open log's entry in _buf (which holds _dir_lba): start cluster, size, modification time.
 void FatLogger::fill_dir_entry(uint32_t size) {
   uint8_t* e = _buf + _dir_index * kDirEntrySize;
-  put16(e + kDirClusterHigh, _type == FatType::kFat32 ? static_cast<uint16_t>(_first_cluster >> 16) : 0u);
-  put16(e + kDirClusterLow, static_cast<uint16_t>(_first_cluster));
-  put32(e + kDirFileSize, size);
-  put16(e + kDirWrtTime, _time);
-  put16(e + kDirWrtDate, _date);
-  put16(e + kDirAccDate, _date);
+  util::put_u16(e + kDirClusterHigh, _type == FatType::kFat32 ? static_cast<uint16_t>(_first_cluster >> 16) : 0u);
+  util::put_u16(e + kDirClusterLow, static_cast<uint16_t>(_first_cluster));
+  util::put_u32(e + kDirFileSize, size);
+  util::put_u16(e + kDirWrtTime, _time);
+  util::put_u16(e + kDirWrtDate, _date);
+  util::put_u16(e + kDirAccDate, _date);
 }
 
 FatStatus FatLogger::write_dir_entry() {
@@ -678,10 +665,10 @@ uint32_t FatLogger::fat_entry_lba(uint32_t cluster) const {
 // Set cluster's entry in _buf, which holds that FAT sector (any copy).
 void FatLogger::put_fat_entry(uint32_t cluster, uint32_t value) {
   if (_type == FatType::kFat16) {
-    put16(_buf + (cluster * 2u) % kBlockSize, static_cast<uint16_t>(value));
+    util::put_u16(_buf + (cluster * 2u) % kBlockSize, static_cast<uint16_t>(value));
   } else {
     uint8_t* p = _buf + (cluster * 4u) % kBlockSize;
-    put32(p, (get32(p) & ~kFat32Mask) | (value & kFat32Mask));  // the top 4 bits are reserved
+    util::put_u32(p, (util::get_u32(p) & ~kFat32Mask) | (value & kFat32Mask));  // the top 4 bits are reserved
   }
 }
 

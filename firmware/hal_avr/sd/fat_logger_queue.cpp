@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "fat_logger.h"
+#include "rover/util/byte_codec.h"
 
 namespace rover {
 namespace sd {
@@ -28,8 +29,6 @@ namespace {
 constexpr uint8_t kNotLoaded = 0xFF;
 constexpr uint32_t kSectorMask = kBlockSize - 1u;
 
-uint32_t le16(const uint8_t* p) { return static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8); }
-uint32_t le32(const uint8_t* p) { return le16(p) | (le16(p + 2) << 16); }
 
 }  // namespace
 
@@ -224,7 +223,7 @@ FatStatus FatLogger::find_free_step() {
     if (!load(fat_entry_lba(c))) return io_error();
     for (;;) {
       const uint8_t* p = _buf + (fat16 ? (c * 2u) % kBlockSize : (c * 4u) % kBlockSize);
-      const uint32_t v = fat16 ? le16(p) : (le32(p) & 0x0FFFFFFFu);
+      const uint32_t v = fat16 ? util::get_u16(p) : (util::get_u32(p) & 0x0FFFFFFFu);
       if (v == 0) {
         _fresh = c;
         _alloc_hint = c;
