@@ -18,7 +18,6 @@ struct Options {
   PinMap pins;
   double seconds{5.0};
   uint32_t freq_hz{16000000};
-  bool json{false};
   bool selftest{false};     ///< the harness's own test firmware: lighter expectations
   std::string compass{"hmc"};  ///< hmc | qmc | none
   bool gyro{true};

@@ -25,7 +25,7 @@ void usage() {
           "  --pins-header FILE   C/C++ header with the board's pin constants (firmware/hal_avr/board_pins.h)\n"
           "  --pin ROLE=VALUE     override one role (pin number, D22/A3, or a constant name)\n"
           "  --seconds N          simulated seconds (default 5)\n"
-          "  --json               print the report as JSON on stdout\n"
+          "  --json               the report is JSON on stdout (always; accepted for scripts)\n"
           "  --compass hmc|qmc|none, --no-gyro        which sensors are on the bus (sensor board)\n"
           "  --sd none|sdhc|sdsc, --sd-image FILE, --sd-out FILE, --sd-busy-us US, --sd-slow EVERY:US\n"
           "  --link auto|i2c|uart  board link transport (motor board: i2c unless uart)\n"
@@ -49,11 +49,6 @@ bool need(int i, int argc, const char* opt) {
     return false;
   }
   return true;
-}
-
-void print_summary(const Json& report) {
-  // The human-readable form is the JSON itself, compact enough to read.
-  printf("%s\n", report.dump(2).c_str());
 }
 
 }  // namespace
@@ -88,7 +83,7 @@ int main(int argc, char** argv) {
       if (!val(&v)) return 2;
       opt.seconds = atof(v.c_str());
     } else if (a == "--json") {
-      opt.json = true;
+      // The report is JSON anyway.
     } else if (a == "--lockstep") {
       opt.lockstep = true;
     } else if (a == "--obstacles") {
@@ -176,10 +171,7 @@ int main(int argc, char** argv) {
     pins[role] = fmt("%d (%s)", opt.pins.get(role, -1), opt.pins.source(role).c_str());
   }
   report["pins"] = pins;
-  if (opt.json) {
-    printf("%s\n", report.dump(2).c_str());
-  } else {
-    print_summary(report);
-  }
+  // The report is always JSON (indented, readable as it is); --json only says so explicitly.
+  printf("%s\n", report.dump(2).c_str());
   return rc;
 }
