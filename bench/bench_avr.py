@@ -19,6 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -28,10 +29,14 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 F_CPU = 16_000_000
 BUDGET_US = 5000.0
-CORE_INCLUDE = ROOT / "firmware" / "core" / "src"
-CXXFLAGS = ["-mmcu=atmega2560", f"-DF_CPU={F_CPU}L", "-Os", "-flto", "-std=gnu++14", "-fno-exceptions",
-            "-fno-threadsafe-statics", "-fno-rtti", "-DDECIMAL_DIG=9", f"-I{CORE_INCLUDE}"]
-LDFLAGS = ["-mmcu=atmega2560", "-Os", "-flto", "-fuse-linker-plugin", "-Wl,--gc-sections"]
+
+
+def firmware_flags() -> tuple[list[str], list[str]]:
+    """The firmware build's own compile and link flags (``make -C firmware/avr print-flags``)."""
+    out = subprocess.run(["make", "-s", "-C", str(ROOT / "firmware" / "avr"), "print-flags"], check=True,
+                         capture_output=True, text=True).stdout
+    flags = dict(line.split(" ", 1) for line in out.splitlines() if " " in line)
+    return shlex.split(flags["CXXFLAGS"]), shlex.split(flags["LDFLAGS"])
 
 
 def build_and_run(no_build: bool) -> dict[str, int]:
@@ -43,11 +48,12 @@ def build_and_run(no_build: bool) -> dict[str, int]:
     lib = ROOT / "build" / "avr" / "librover.a"
     if not lib.is_file():
         sys.exit(f"bench_avr: {lib} is missing: run make firmware")
+    cxxflags, ldflags = firmware_flags()
     with tempfile.TemporaryDirectory(prefix="megarover-bench-avr-") as tmp:
         obj, elf = Path(tmp) / "kernels.o", Path(tmp) / "kernels.elf"
         source = ROOT / "bench" / "avr" / "kernels.cpp"
-        subprocess.run(["avr-g++", *CXXFLAGS, "-c", str(source), "-o", str(obj)], check=True)
-        subprocess.run(["avr-gcc", *LDFLAGS, "-o", str(elf), str(obj), str(lib), "-lm"], check=True)
+        subprocess.run(["avr-g++", *cxxflags, "-c", str(source), "-o", str(obj)], check=True)
+        subprocess.run(["avr-gcc", *ldflags, "-o", str(elf), str(obj), str(lib), "-lm"], check=True)
         # The kernel program ends with cli + sleep, which ends simavr's run; UART0 goes to stderr.
         proc = subprocess.run(["simavr", "-m", "atmega2560", "-f", str(F_CPU), str(elf)], capture_output=True,
                               text=True, timeout=600)

@@ -84,7 +84,7 @@ ARD_OBJ := $(call ardobj,$(ARD_C) $(ARD_CPP) $(ARD_S))
 ELF := $(foreach b,$(BOARDS),$(BUILD)/$(b).elf)
 HEX := $(ELF:.elf=.hex)
 
-.PHONY: all sizes ram-report upload clean print-sources
+.PHONY: all sizes ram-report upload clean print-sources print-flags
 all: $(ELF) $(HEX)
 
 # ---- compile --------------------------------------------------------------------------------------
@@ -150,6 +150,10 @@ upload: all
 
 print-sources:
 	@echo "areas: $(AREAS)"; echo "core: $(words $(CORE_SRC)) files"; echo "hal: $(notdir $(HAL_SRC))"
+
+# The compile and link flags of our code, for programs built against librover.a (bench/bench_avr.py).
+print-flags:
+	@echo "CXXFLAGS $(PRJ_CXXFLAGS)"; echo "LDFLAGS $(LDFLAGS)"
 
 clean:
 	rm -rf $(BUILD)
